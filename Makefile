@@ -17,6 +17,9 @@ IRSTAMP := $(IRVENV)/.installed
 ROSEXTRA := $(VENV)/.ros-installed
 ROSVENV  := .venv-ros
 ROSSTAMP := $(ROSVENV)/.installed
+# make test runs the test files on this many processes (pytest-xdist; loadfile keeps a file's
+# module fixtures in one process). TEST_JOBS=0 runs them in this process.
+TEST_JOBS ?= 2
 PIP := -m pip install -q --disable-pip-version-check
 # The docs site (MkDocs + mkdocstrings) and the release tools get their own venvs, pinned;
 # neither needs fuzzynav installed (griffe reads the sources without importing them).
@@ -90,7 +93,8 @@ demo: $(STAMP)
 test: $(STAMP) $(FLSTAMP) $(FZSTAMP) $(ROSEXTRA) $(ROSSTAMP)
 	FUZZYNAV_FUZZYLITE_PYTHON=$(abspath $(FLVENV))/bin/python \
 	FUZZYNAV_FUZZYLAB_PYTHON=$(abspath $(FZVENV))/bin/python \
-	FUZZYNAV_ROS_PYTHON=$(abspath $(ROSVENV))/bin/python $(BIN)/python -m pytest
+	FUZZYNAV_ROS_PYTHON=$(abspath $(ROSVENV))/bin/python $(BIN)/python -m pytest \
+		-n $(TEST_JOBS) --dist loadfile
 
 ## fuzz: the command-line fuzz suite, ten times the examples of `make test`, random seeds
 fuzz: $(STAMP)
