@@ -9,6 +9,7 @@ from __future__ import annotations
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 
+from fuzzynav.robot.models import ModelParams
 from fuzzynav.robot.types import Limits, Pose
 
 __all__ = ["Circle", "ControllerSpec", "Goal", "RobotSpec", "Scenario"]
@@ -34,15 +35,44 @@ class Goal:
 
 @dataclass(frozen=True, slots=True)
 class RobotSpec:
-    """The robot: disc of ``radius`` [m] with actuator limits."""
+    """The robot: disc of ``radius`` [m] with actuator limits and a kinematic model.
+
+    ``model`` is one of :data:`fuzzynav.robot.models.MODELS`; the Ackermann car's
+    collision footprint is the ``length`` x ``width`` rectangle centred midway between its
+    axles (:mod:`fuzzynav.robot.footprint`), every other model's the disc of ``radius``.
+    """
 
     radius: float = 0.05
     v_max: float = 0.5
     omega_max: float = 5.0
+    # The kinematic model and its numbers (fuzzynav.robot.models, docs/robots.md); only
+    # those of ``model`` are read from and written to scenario files.
+    model: str = "unicycle"
+    track_width: float = 0.1
+    max_wheel_speed: float = 0.5
+    wheel_base: float = 0.1
+    max_steering_angle: float = 1.0
+    max_steering_rate: float = 3.0
+    length: float = 0.16
+    width: float = 0.08
 
     @property
     def limits(self) -> Limits:
         return Limits(v_max=self.v_max, omega_max=self.omega_max)
+
+    @property
+    def model_params(self) -> ModelParams:
+        """The kinematic model's parameters (:class:`fuzzynav.robot.models.ModelParams`)."""
+        return ModelParams(
+            self.model,
+            self.track_width,
+            self.max_wheel_speed,
+            self.wheel_base,
+            self.max_steering_angle,
+            self.max_steering_rate,
+            self.length,
+            self.width,
+        )
 
 
 @dataclass(frozen=True, slots=True)

@@ -10,7 +10,8 @@ does for one (the same order, equations and terminal rules; see its module docst
    rows, each episode's random numbers from its own generator ``rngs[i]``);
 2. one call of the batched controller (:func:`fuzzynav.controllers.batched.batch_controller`);
 3. non-finite commands are refused; commands are saturated to each robot's limits;
-4. the exact unicycle step (:func:`fuzzynav.robot.kinematics.step_arrays`);
+4. the exact unicycle step (:func:`fuzzynav.robot.kinematics.step_arrays`), or each row's
+   robot model (:meth:`fuzzynav.robot.models.BatchRobot.step`) when a scenario names one;
 5. terminal checks at the new poses: :meth:`fuzzynav.sim.rules.EpisodeRules.conditions`
    (the same definition as the single loop's) in the order ``collision``, ``reached``,
    ``stuck``, ``timeout``.
@@ -40,6 +41,7 @@ from fuzzynav.controllers.base import Controller
 from fuzzynav.controllers.batched import BatchController, BatchObservation, batch_controller
 from fuzzynav.errors import InputValueError
 from fuzzynav.robot.kinematics import step_arrays, wrap_angle
+from fuzzynav.robot.models import BatchRobot
 from fuzzynav.scenarios.model import Scenario
 from fuzzynav.sim.rules import (
     RUNNING,
@@ -327,9 +329,31 @@ class _Run:
         self.internals: dict[str, FloatArray] = {}
         self.steps = np.zeros(n, dtype=np.intp)
         self.outcome = np.full(n, RUNNING, dtype=np.intp)
+        # Robot models other than the unicycle (None when every row is a unicycle, so the
+        # unicycle's loop is the one it always was).
+        robot = BatchRobot.stack([s.robot.model_params for s in scenarios])
+        self.robot = None if robot.all_unicycle else robot
+        self.steer = np.zeros((rows_max, n)) if self.robot is not None else None
 
-    def _check_ends(
-        self, k: int, ids: IntArray, p: BatchPerception, x: FloatArray, y: FloatArray
+    def _clearance(
+        self, ids: IntArray, p: BatchPerception, pose: tuple[FloatArray, FloatArray, FloatArray]
+    ) -> FloatArray:
+        """The footprint's clearance per row: the disc's, the Ackermann car's rectangle's."""
+        clearance = p.clearance(pose[0], pose[1])
+        if self.robot is None:
+            return clearance
+        return self.robot.subset(ids).clearance(
+            pose, clearance, p.obstacle_x, p.obstacle_y, p.obstacle_radius, p.mask
+        )
+
+    def _check_ends(  # noqa: PLR0917
+        self,
+        k: int,
+        ids: IntArray,
+        p: BatchPerception,
+        x: FloatArray,
+        y: FloatArray,
+        theta: FloatArray | None = None,
     ) -> IntArray:
         d_g = np.hypot(p.goal_x - x, p.goal_y - y)
         slot = k % self.ring
@@ -339,9 +363,8 @@ class _Run:
             self.best[slot, ids] = np.minimum(d_g, self.best[(k - 1) % self.ring, ids])
         rules = self.rules.subset(ids)
         then = self.best[(k - rules.stuck_steps) % self.ring, ids]
-        codes = terminal_codes(
-            rules.conditions(k, p.clearance(x, y), d_g, then, self.best[slot, ids])
-        )
+        clearance = p.clearance(x, y) if theta is None else self._clearance(ids, p, (x, y, theta))
+        codes = terminal_codes(rules.conditions(k, clearance, d_g, then, self.best[slot, ids]))
         ended = codes != RUNNING
         self.outcome[ids[ended]] = codes[ended]
         self.steps[ids[ended]] = k
@@ -362,13 +385,16 @@ class _Run:
         omega_prev = np.zeros(n)
         self.pose[:, 0, :] = x, y, theta
         k = 0
-        running = self._check_ends(0, ids, p, x, y) == RUNNING
+        robot, phi = self.robot, np.zeros(n)
+        running = self._check_ends(0, ids, p, x, y, theta) == RUNNING
         batch.reset(n)
         clock = time.perf_counter
         while True:
             if not running.all():
                 ids, x, y, theta = ids[running], x[running], y[running], theta[running]
                 v_prev, omega_prev, p = v_prev[running], omega_prev[running], p.subset(running)
+                if robot is not None:
+                    robot, phi = robot.subset(running), phi[running]
             if ids.shape[0] == 0:
                 break
             if observer is None:
@@ -379,15 +405,23 @@ class _Run:
             cmd = batch.command(obs)
             elapsed = clock() - tic
             v, omega = self._checked(cmd.v, cmd.omega, k, ids, p)
+            if robot is None:
+                x, y, theta = step_arrays(x, y, theta, v, omega, p.dt)
+            else:
+                x, y, theta, phi, v, omega = robot.step(x, y, theta, phi, v, omega, p.dt)
             self.command[:, k, ids] = v, omega
             self.compute[k, ids] = elapsed * 1e6 / ids.shape[0]
             if self.record_internals:
                 self._record_internals(k, ids, cmd.internals)
-            x, y, theta = step_arrays(x, y, theta, v, omega, p.dt)
             v_prev, omega_prev = v, omega
             k += 1
             self.pose[:, k, ids] = x, y, theta
-            running = self._check_ends(k, ids, p, x, y) == RUNNING
+            if robot is None:
+                running = self._check_ends(k, ids, p, x, y) == RUNNING
+            else:
+                assert self.steer is not None
+                self.steer[k, ids] = phi
+                running = self._check_ends(k, ids, p, x, y, theta) == RUNNING
 
     def _checked(
         self, v: object, omega: object, k: int, ids: IntArray, p: BatchPerception
@@ -432,7 +466,7 @@ class _Run:
 
     def trajectories(self) -> list[Trajectory]:
         """One :class:`Trajectory` per scenario, laid out as ``simulate`` lays it out."""
-        reserved = {*BASE_COLUMNS, COMPUTE_COLUMN}
+        reserved = {*BASE_COLUMNS, COMPUTE_COLUMN, "steer"}
         out = []
         for e, scenario in enumerate(self.scenarios):
             steps = int(self.steps[e])
@@ -457,10 +491,13 @@ class _Run:
                 "omega": held(self.command[1]),
                 COMPUTE_COLUMN: compute,
             }
+            model = scenario.robot.model_params
+            if model.steered and self.steer is not None:
+                data["steer"] = self.steer[:rows, e]
             if last is not None:
                 for key, column in self.internals.items():
                     name = INTERNAL_PREFIX + key if key in reserved else str(key)
                     data[name] = held(column)
             outcome = OUTCOMES[int(self.outcome[e])]
-            out.append(Trajectory(outcome, scenario.name, self.name, data))  # type: ignore[arg-type]
+            out.append(Trajectory(outcome, scenario.name, self.name, data, model.model))  # type: ignore[arg-type]
         return out

@@ -9,11 +9,14 @@ Each control step ``k`` (time ``t_k = k dt``):
 2. ``command = controller.command(observation)`` (timed with ``time.perf_counter``);
 3. a non-finite ``v`` or ``omega`` raises :class:`NonFiniteCommandError` (never motion);
 4. saturate to the robot's limits (same rule as :func:`fuzzynav.robot.kinematics.clamp`);
-5. exact unicycle step over ``dt`` (:func:`fuzzynav.robot.kinematics.step`);
+5. exact unicycle step over ``dt`` (:func:`fuzzynav.robot.kinematics.step`), or the
+   step of the scenario's robot model (:func:`fuzzynav.robot.models.model_step`: the
+   diff-drive's wheel limits, the tricycle's steering; ``docs/robots.md``);
 6. terminal checks at the new pose (:class:`fuzzynav.sim.rules.EpisodeRules`, shared
    with the batched loop), in this order (the first that holds is the outcome):
 
-   - ``collision``: the robot's disc overlaps an obstacle (``d_o < r_o + r_robot``);
+   - ``collision``: the robot's disc overlaps an obstacle (``d_o < r_o + r_robot``; the
+     Ackermann car's rectangle, :mod:`fuzzynav.robot.footprint`);
    - ``reached``: ``d_g < goal.tolerance``;
    - ``stuck``: ``k >= W`` and ``best_{k-W} - best_k < stuck_progress``, where ``best_k``
      is the smallest ``d_g`` over rows ``0..k`` and ``W = round(stuck_window / dt)``;
@@ -37,7 +40,9 @@ import numpy as np
 from fuzzynav.controllers.base import Controller
 from fuzzynav.errors import FuzzynavError, InputValueError
 from fuzzynav.perception import OraclePerception
+from fuzzynav.robot.footprint import rectangle_clearance
 from fuzzynav.robot.kinematics import step_xyt, wrap_angle
+from fuzzynav.robot.models import model_step
 from fuzzynav.scenarios.model import Scenario
 from fuzzynav.sensors.scan_perception import Perceiver
 from fuzzynav.sim.rules import RUNNING, EpisodeRules, check_scenario, first_outcome
@@ -131,16 +136,20 @@ def simulate(
         perceiver = perception.bind(scenario, rng=rng, inflate=inflate)
     world = World.from_scenario(scenario)
     dt = float(scenario.dt)
-    r_robot = float(scenario.robot.radius)
     v_max = float(scenario.robot.v_max)
     w_max = float(scenario.robot.omega_max)
     gx, gy = float(scenario.goal.x), float(scenario.goal.y)
     rules = EpisodeRules.from_scenario(scenario)
     window = rules.stuck_steps
+    model = scenario.robot.model_params
+    other_model = model.model != "unicycle"
+    clearance = _footprint_clearance(scenario, world)
 
     x, y = float(scenario.start.x), float(scenario.start.y)
     theta = wrap_angle(float(scenario.start.theta))
     xs, ys, thetas = [x], [y], [theta]
+    phi = 0.0  # the steering angle of the steered models (straight ahead at the start)
+    phis = [phi]
     vs: list[float] = []
     omegas: list[float] = []
     compute: list[float] = []
@@ -151,9 +160,7 @@ def simulate(
         d_g = math.hypot(gx - x, gy - y)
         best.append(min(d_g, best[-1]) if best else d_g)
         code = first_outcome(
-            rules.conditions(
-                k, world.point_clearance(x, y, r_robot), d_g, best[max(k - window, 0)], best[k]
-            )
+            rules.conditions(k, clearance(x, y, theta), d_g, best[max(k - window, 0)], best[k])
         )
         return None if code == RUNNING else OUTCOMES[code]
 
@@ -181,12 +188,16 @@ def simulate(
             )
         v = min(max(v, -v_max), v_max)
         omega = min(max(omega, -w_max), w_max)
+        if other_model:
+            x, y, theta, phi, v, omega = model_step(model, x, y, theta, phi, v, omega, dt)
+            phis.append(phi)
+        else:
+            x, y, theta = step_xyt(x, y, theta, v, omega, dt)
         vs.append(v)
         omegas.append(omega)
         compute.append(elapsed * 1e6)
         if record_internals:
             internals.append(dict(cmd.internals))  # a copy: controllers may reuse one dict
-        x, y, theta = step_xyt(x, y, theta, v, omega, dt)
         xs.append(x)
         ys.append(y)
         thetas.append(theta)
@@ -210,10 +221,29 @@ def simulate(
         "omega": omegas,
         COMPUTE_COLUMN: compute,
     }
+    if model.steered:
+        data[STEER_COLUMN] = phis
     if internals:
         internals.append(internals[-1])
         data.update(_internal_columns(internals, name))
-    return Trajectory(outcome, scenario.name, name, data)  # type: ignore[arg-type]
+    return Trajectory(outcome, scenario.name, name, data, model.model)  # type: ignore[arg-type]
+
+
+#: The steering angle [rad] of the tricycle and the Ackermann car, a trajectory column.
+STEER_COLUMN = "steer"
+
+
+def _footprint_clearance(
+    scenario: Scenario, world: World
+) -> Callable[[float, float, float], float]:
+    """``clearance(x, y, theta)``: the robot's footprint to the nearest obstacle [m]."""
+    robot = scenario.robot
+    r_robot = float(robot.radius)
+    if robot.model != "ackermann":
+        return lambda x, y, _theta: world.point_clearance(x, y, r_robot)
+    circles = tuple((c.x, c.y, c.radius) for c in scenario.obstacles)
+    offset, length, width = 0.5 * robot.wheel_base, robot.length, robot.width
+    return lambda x, y, theta: rectangle_clearance(x, y, theta, offset, length, width, circles)
 
 
 def _internal_columns(
@@ -224,7 +254,7 @@ def _internal_columns(
     for mapping in internals:
         for key in mapping:
             keys.setdefault(key, None)
-    reserved = {*BASE_COLUMNS, COMPUTE_COLUMN}
+    reserved = {*BASE_COLUMNS, COMPUTE_COLUMN, STEER_COLUMN}
     out: dict[str, np.ndarray] = {}
     nan = math.nan
     for key in keys:

@@ -13,7 +13,9 @@ the controller has answered (same equations, same order, same terminal rules):
 
 1. refuse non-finite commands (:class:`~fuzzynav.sim.simulate.NonFiniteCommandError`);
 2. saturate them to each robot's limits;
-3. the exact unicycle step (:func:`fuzzynav.robot.kinematics.step_arrays`);
+3. the exact unicycle step (:func:`fuzzynav.robot.kinematics.step_arrays`), or each
+   row's robot model (:meth:`fuzzynav.robot.models.BatchRobot.step`) when a scenario
+   names one (``params.robot``; ``state.phi`` holds the steering angles);
 4. the terminal tests at the new poses, :meth:`fuzzynav.sim.rules.EpisodeRules.conditions`
    with :func:`fuzzynav.sim.rules.terminal_codes` (collision, reached, stuck, timeout).
 
@@ -37,6 +39,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from fuzzynav.robot.kinematics import step_arrays, wrap_angle
+from fuzzynav.robot.models import BatchRobot
 from fuzzynav.scenarios.model import Scenario
 from fuzzynav.sim.batch import BatchPerception
 from fuzzynav.sim.rules import RUNNING, EpisodeRules, check_scenario, terminal_codes
@@ -65,10 +68,12 @@ class StepParams:
             limits and ``dt`` per row (:class:`~fuzzynav.sim.batch.BatchPerception`).
         rules: step budget and terminal thresholds as arrays ``(n,)``
             (:class:`~fuzzynav.sim.rules.EpisodeRules`).
+        robot: the rows' robot models, or ``None`` when every row is a unicycle.
     """
 
     perception: BatchPerception
     rules: EpisodeRules
+    robot: BatchRobot | None = None
 
     @property
     def n(self) -> int:
@@ -116,7 +121,8 @@ class StepParams:
             rules = EpisodeRules(
                 rules.max_steps, rules.max_steps + 1, rules.stuck_progress, rules.tolerance
             )
-        return cls(perception, rules)
+        robot = BatchRobot.stack([s.robot.model_params for s in scenarios])
+        return cls(perception, rules, None if robot.all_unicycle else robot)
 
     @property
     def ring(self) -> int:
@@ -164,12 +170,21 @@ def set_params_rows(params: StepParams, rows: IntArray, source: StepParams) -> N
             f"transition: expected a stuck window of at most {params.ring - 1} steps, "
             f"got {source.ring - 1}"
         )
+    if (source.robot is None) != (params.robot is None):
+        raise SimulationError(
+            "transition: expected the same kind of robot rows (unicycles only, or models)"
+        )
     if source.columns < params.columns:
-        source = StepParams(_pad_columns(source.perception, params.columns), source.rules)
+        source = StepParams(
+            _pad_columns(source.perception, params.columns), source.rules, source.robot
+        )
     for name in BatchPerception.__slots__:
         getattr(params.perception, name)[rows] = getattr(source.perception, name)
     for name in EpisodeRules.__slots__:
         getattr(params.rules, name)[rows] = getattr(source.rules, name)
+    if params.robot is not None and source.robot is not None:
+        for name in BatchRobot.__slots__:
+            getattr(params.robot, name)[rows] = getattr(source.robot, name)
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -184,6 +199,8 @@ class BatchState:
         best: ``(ring, n)``: the best (smallest) goal distance of rows ``0..k`` is at
             ``best[k % ring]`` (updated in place by :func:`transition`).
         outcome: :data:`~fuzzynav.sim.rules.RUNNING` or an outcome code per row.
+        phi: the steering angles [rad] of steered robots (0 for the others), or ``None``
+            when every row is a unicycle.
     """
 
     x: FloatArray
@@ -194,6 +211,7 @@ class BatchState:
     k: IntArray
     best: FloatArray
     outcome: IntArray
+    phi: FloatArray | None = None
 
     @property
     def pose(self) -> tuple[FloatArray, FloatArray, FloatArray]:
@@ -215,8 +233,13 @@ class StepInfo:
     ended: NDArray[np.bool_]
 
 
-def _ends(
-    params: StepParams, k: IntArray, x: FloatArray, y: FloatArray, best: FloatArray
+def _ends(  # noqa: PLR0917
+    params: StepParams,
+    k: IntArray,
+    x: FloatArray,
+    y: FloatArray,
+    best: FloatArray,
+    theta: FloatArray | None = None,
 ) -> tuple[IntArray, FloatArray, FloatArray]:
     """Update the ring at ``k`` and return the terminal codes, ``d_g`` and the clearance."""
     p, rules = params.perception, params.rules
@@ -228,6 +251,10 @@ def _ends(
     best[slot, cols] = np.where(k == 0, d_g, np.minimum(d_g, previous))
     then = best[(k - rules.stuck_steps) % ring, cols]
     clearance = p.clearance(x, y)
+    if params.robot is not None and theta is not None:
+        clearance = params.robot.clearance(
+            (x, y, theta), clearance, p.obstacle_x, p.obstacle_y, p.obstacle_radius, p.mask
+        )
     codes = terminal_codes(rules.conditions(k, clearance, d_g, then, best[slot, cols]))  # type: ignore[arg-type]
     return codes, d_g, clearance
 
@@ -243,8 +270,9 @@ def initial_state(
     theta = np.broadcast_to(theta, (n,)).copy()
     k = np.zeros(n, dtype=np.intp)
     best = np.zeros((params.ring, n))
-    outcome, _, _ = _ends(params, k, x, y, best)
-    return BatchState(x, y, theta, np.zeros(n), np.zeros(n), k, best, outcome)
+    outcome, _, _ = _ends(params, k, x, y, best, theta)
+    phi = None if params.robot is None else np.zeros(n)
+    return BatchState(x, y, theta, np.zeros(n), np.zeros(n), k, best, outcome, phi)
 
 
 def reset_rows(
@@ -265,11 +293,16 @@ def reset_rows(
     theta[rows] = wrap_angle(np.asarray(start[2], dtype=np.float64))
     v[rows] = omega[rows] = 0.0
     k[rows] = 0
-    sub = StepParams(params.perception.subset(rows), params.rules.subset(rows))
+    robot = None if params.robot is None else params.robot.subset(rows)
+    sub = StepParams(params.perception.subset(rows), params.rules.subset(rows), robot)
     ring = np.zeros((state.best.shape[0], rows.shape[0]))
-    outcome[rows], _, _ = _ends(sub, k[rows], x[rows], y[rows], ring)
+    outcome[rows], _, _ = _ends(sub, k[rows], x[rows], y[rows], ring, theta[rows])
     state.best[:, rows] = ring
-    return BatchState(x, y, theta, v, omega, k, state.best, outcome)
+    phi = None
+    if state.phi is not None:
+        phi = state.phi.copy()
+        phi[rows] = 0.0
+    return BatchState(x, y, theta, v, omega, k, state.best, outcome, phi)
 
 
 def transition(
@@ -307,14 +340,24 @@ def transition(
     p = params.perception
     v = np.where(running, np.minimum(np.maximum(v, -p.v_max), p.v_max), state.v)
     omega = np.where(running, np.minimum(np.maximum(omega, -p.omega_max), p.omega_max), state.omega)
-    x1, y1, t1 = step_arrays(state.x, state.y, state.theta, v, omega, dt)
+    phi = state.phi
+    if params.robot is None or phi is None:
+        x1, y1, t1 = step_arrays(state.x, state.y, state.theta, v, omega, dt)
+    else:
+        dts = np.broadcast_to(np.asarray(dt, dtype=np.float64), (n,))
+        x1, y1, t1, phi1, v1, w1 = params.robot.step(
+            state.x, state.y, state.theta, phi, v, omega, dts
+        )
+        phi = np.where(running, phi1, phi)
+        v = np.where(running, v1, v)
+        omega = np.where(running, w1, omega)
     x = np.where(running, x1, state.x)
     y = np.where(running, y1, state.y)
     theta = np.where(running, t1, state.theta)
     k = state.k + running
-    codes, d_g, clearance = _ends(params, k, x, y, state.best)
+    codes, d_g, clearance = _ends(params, k, x, y, state.best, theta)
     outcome = np.where(running, codes, state.outcome)
     ended = running & (outcome != RUNNING)
-    return BatchState(x, y, theta, v, omega, k, state.best, outcome), StepInfo(
+    return BatchState(x, y, theta, v, omega, k, state.best, outcome, phi), StepInfo(
         d_g, clearance, ended
     )

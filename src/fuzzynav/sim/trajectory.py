@@ -40,6 +40,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from fuzzynav.errors import FuzzynavError, UnknownNameError, did_you_mean
+from fuzzynav.robot.models import MODELS
 
 __all__ = [
     "BASE_COLUMNS",
@@ -74,12 +75,16 @@ class Trajectory:
         controller_name: the controller's name.
         data: read-only mapping column name -> read-only float array, shape ``(rows,)``;
             always holds ``t, x, y, theta, v, omega`` (s, m, m, rad, m/s, rad/s).
+        robot: the robot's kinematic model (:data:`fuzzynav.robot.models.MODELS`); the
+            sidecar records it (key ``robot``) when it is not ``unicycle``, and a steered
+            model's trajectory has the steering angle as column ``steer`` [rad].
     """
 
     outcome: str
     scenario_name: str
     controller_name: str
     data: Mapping[str, FloatArray]
+    robot: str = "unicycle"
 
     def __post_init__(self) -> None:
         if self.outcome not in OUTCOMES:
@@ -158,8 +163,8 @@ class Trajectory:
         if not isinstance(other, Trajectory):
             return NotImplemented
         return (
-            (self.outcome, self.scenario_name, self.controller_name)
-            == (other.outcome, other.scenario_name, other.controller_name)
+            (self.outcome, self.scenario_name, self.controller_name, self.robot)
+            == (other.outcome, other.scenario_name, other.controller_name, other.robot)
             and self.columns == other.columns
             and all(np.array_equal(self.data[c], other.data[c], equal_nan=True) for c in self.data)
         )
@@ -186,8 +191,16 @@ class Trajectory:
         return buf.getvalue()
 
     def metadata(self) -> dict[str, object]:
-        """The sidecar's content: format version, outcome, scenario, controller, columns."""
-        return {_FORMAT_KEY: _FORMAT_VERSION, **self._meta(), "columns": list(self.columns)}
+        """The sidecar's content: format version, outcome, scenario, controller, columns.
+
+        ``robot`` (the kinematic model) is added after ``controller`` when it is not the
+        unicycle, so a unicycle's sidecar is as it always was.
+        """
+        meta: dict[str, object] = {_FORMAT_KEY: _FORMAT_VERSION, **self._meta()}
+        if self.robot != "unicycle":
+            meta["robot"] = self.robot
+        meta["columns"] = list(self.columns)
+        return meta
 
     @staticmethod
     def sidecar_path(path: str | Path) -> Path:
@@ -280,8 +293,9 @@ class Trajectory:
             raise TrajectoryFileError(f"{source}: expected at least one data row, got none")
         table = np.array(rows, dtype=np.float64).reshape(len(rows), n)
         data = {name: table[:, j] for j, name in enumerate(header)}
+        robot = _robot_meta(metadata if not text.startswith("#") else None, meta_source)
         try:
-            return cls(decoded["outcome"], decoded["scenario"], decoded["controller"], data)
+            return cls(decoded["outcome"], decoded["scenario"], decoded["controller"], data, robot)
         except FuzzynavError as exc:
             raise TrajectoryFileError(f"{source}: {exc}") from None
 
@@ -312,7 +326,8 @@ class Trajectory:
                         f"got {meta.get(_FORMAT_KEY)!r}"
                     )
                 data = {c: npz[f"col{j}"] for j, c in enumerate(meta["columns"])}
-                return cls(meta["outcome"], meta["scenario"], meta["controller"], data)
+                robot = _robot_meta(meta, str(path))
+                return cls(meta["outcome"], meta["scenario"], meta["controller"], data, robot)
         except TrajectoryFileError:
             raise
         except FuzzynavError as exc:
@@ -378,6 +393,18 @@ def _sidecar_meta(metadata: Mapping[str, object] | None, source: str) -> dict[st
             raise TrajectoryFileError(f"{source}: {key}: expected a string, got {value!r}")
         decoded[key] = value
     return decoded
+
+
+def _robot_meta(metadata: Mapping[str, object] | None, source: str) -> str:
+    """The sidecar's ``robot`` (absent: ``unicycle``), one of the known models."""
+    if not isinstance(metadata, Mapping) or "robot" not in metadata:
+        return "unicycle"
+    value = metadata["robot"]
+    if value not in MODELS:
+        raise TrajectoryFileError(
+            f"{source}: robot: expected one of {', '.join(MODELS)}, got {value!r}"
+        )
+    return str(value)
 
 
 def _is_float(text: str) -> bool:
