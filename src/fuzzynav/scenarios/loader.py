@@ -22,6 +22,7 @@ from pathlib import Path
 from fuzzynav import limits
 from fuzzynav.errors import did_you_mean
 from fuzzynav.inputs import InputFileError, InputFileNotFoundError, read_text
+from fuzzynav.robot.footprint import rectangle_clearance
 from fuzzynav.robot.kinematics import wrap_angle
 from fuzzynav.robot.types import Pose
 from fuzzynav.scenarios.model import Circle, ControllerSpec, Goal, RobotSpec, Scenario
@@ -64,6 +65,18 @@ ROBOT = Table(
         Key("omega_max", minimum=0.0),
     )
 )
+# [robot] model = "..." and the keys each model takes beside ROBOT's (docs/robots.md).
+_STEERED = (
+    Key("wheel_base", minimum=0.0),
+    Key("max_steering_angle", minimum=0.0),  # and < pi/2, checked in _robot
+    Key("max_steering_rate", minimum=0.0),
+)
+ROBOT_MODEL_KEYS: dict[str, tuple[Key, ...]] = {
+    "unicycle": (),
+    "diff-drive": (Key("track_width", minimum=0.0), Key("max_wheel_speed", minimum=0.0)),
+    "tricycle": _STEERED,
+    "ackermann": (*_STEERED, Key("length", minimum=0.0), Key("width", minimum=0.0)),
+}
 START = Table((Key("x", required=True), Key("y", required=True), Key("theta")))
 GOAL = Table((Key("x", required=True), Key("y", required=True), Key("tolerance", minimum=0.0)))
 OBSTACLE = Table(
@@ -288,14 +301,7 @@ def parse_scenario(text: str, *, source: str = "<string>", default_name: str = "
             f"{source}: name: expected one line without control characters, got {describe(name)}"
         )
     _check_steps(source, top)
-    robot_raw = check_table(source, "[robot]", doc.get("robot", {}), ROBOT)
-    _check_extent(source, "[robot]", robot_raw)
-    defaults = RobotSpec()
-    robot = RobotSpec(
-        radius=float(robot_raw.get("radius", defaults.radius)),
-        v_max=float(robot_raw.get("v_max", defaults.v_max)),
-        omega_max=float(robot_raw.get("omega_max", defaults.omega_max)),
-    )
+    robot = _robot(source, doc.get("robot", {}))
     start_raw = check_table(source, "[start]", doc["start"], START)
     _check_extent(source, "[start]", start_raw, skip=("theta",))
     start = Pose(
@@ -324,6 +330,8 @@ def parse_scenario(text: str, *, source: str = "<string>", default_name: str = "
         obstacles.append(Circle(float(o["x"]), float(o["y"]), float(o["radius"])))
     circles = tuple(obstacles)
     _clear(source, "[start]", (start.x, start.y), circles, robot.radius)
+    if robot.model == "ackermann":
+        _clear_body(source, start, circles, robot)
     _clear(source, "[goal]", (goal.x, goal.y), circles, robot.radius)
     controller = _controller(source, doc.get("controller", {}))
     meta = check_table(source, "[meta]", doc.get("meta", {}), META)
@@ -351,6 +359,72 @@ def parse_scenario(text: str, *, source: str = "<string>", default_name: str = "
         meta=meta,
         inflate=inflate,
     )
+
+
+def _robot(source: str, raw: object) -> RobotSpec:
+    """``[robot]``: size, limits, ``model`` and the keys of that model only."""
+    model: object = "unicycle"
+    if isinstance(raw, Mapping):
+        model = raw.get("model", "unicycle")
+        if not isinstance(model, str):
+            raise ScenarioError(
+                f"{source}: [robot].model: expected a string, got {describe(model)}"
+            )
+        if model not in ROBOT_MODEL_KEYS:
+            raise ScenarioError(
+                f"{source}: [robot].model: unknown model {model!r}"
+                f"{did_you_mean(model, tuple(ROBOT_MODEL_KEYS))}"
+                f" (expected one of: {', '.join(ROBOT_MODEL_KEYS)})"
+            )
+        raw = {k: v for k, v in raw.items() if k != "model"}
+    assert isinstance(model, str)
+    table = Table((*ROBOT.keys, *ROBOT_MODEL_KEYS[model]))
+    if isinstance(raw, Mapping):
+        for name in raw:
+            if name not in table.names:
+                shown = ("model", *table.names)
+                owners = [
+                    m for m, keys in ROBOT_MODEL_KEYS.items() if name in {k.name for k in keys}
+                ]
+                hint = f"; a key of model {' or '.join(owners)}" if owners else ""
+                raise ScenarioError(
+                    f"{source}: [robot].{name}: unknown key for model {model!r}"
+                    f"{did_you_mean(name, shown)} (expected one of: {', '.join(shown)}{hint})"
+                )
+    values = check_table(source, "[robot]", raw, table)
+    _check_extent(source, "[robot]", values, skip=("max_steering_angle", "max_steering_rate"))
+    angle = values.get("max_steering_angle")
+    if isinstance(angle, float) and not angle < 0.5 * math.pi:
+        raise ScenarioError(
+            f"{source}: [robot].max_steering_angle: expected a number > 0 and < pi/2 "
+            f"(1.5707963...), got {describe(raw['max_steering_angle'])}"  # type: ignore[index]
+        )
+    defaults = RobotSpec()
+    numbers = {
+        key: float(values.get(key, getattr(defaults, key)))
+        for key in ("radius", "v_max", "omega_max", *(k.name for k in ROBOT_MODEL_KEYS[model]))
+    }
+    return RobotSpec(model=model, **numbers)  # type: ignore[arg-type]
+
+
+def _clear_body(source: str, start: Pose, obstacles: tuple[Circle, ...], robot: RobotSpec) -> None:
+    """Raise when the Ackermann car's rectangle at the start pose overlaps an obstacle."""
+    for i, c in enumerate(obstacles):
+        gap = rectangle_clearance(
+            start.x,
+            start.y,
+            start.theta,
+            0.5 * robot.wheel_base,
+            robot.length,
+            robot.width,
+            ((c.x, c.y, c.radius),),
+        )
+        if gap < 0.0:
+            raise ScenarioError(
+                f"{source}: [start]: expected the car's {robot.length:g} x {robot.width:g} m "
+                f"body clear of every obstacle, got it overlapping [obstacles][{i}] "
+                f"(centre ({c.x:g}, {c.y:g}), radius {c.radius:g} m)"
+            )
 
 
 def _perception(source: str, raw: object) -> bool:

@@ -14,6 +14,7 @@ import os
 from collections.abc import Mapping
 from pathlib import Path
 
+from fuzzynav.scenarios.loader import ROBOT_MODEL_KEYS
 from fuzzynav.scenarios.model import Scenario
 from fuzzynav.scenarios.schema import ScenarioError
 
@@ -71,15 +72,16 @@ def scenario_to_toml(scenario: Scenario) -> str:
     if not s.stuck_rule:  # written only when off, so files of the default stay as they were
         lines.append("stuck_rule = false")
     robot = s.robot
-    _table(
-        lines,
-        "[robot]",
-        {
-            "radius": float(robot.radius),
-            "v_max": float(robot.v_max),
-            "omega_max": float(robot.omega_max),
-        },
-    )
+    robot_items: dict[str, object] = {
+        "radius": float(robot.radius),
+        "v_max": float(robot.v_max),
+        "omega_max": float(robot.omega_max),
+    }
+    if robot.model != "unicycle":  # a unicycle's file stays as it always was
+        robot_items["model"] = robot.model
+        for key in ROBOT_MODEL_KEYS[robot.model]:
+            robot_items[key.name] = float(getattr(robot, key.name))
+    _table(lines, "[robot]", robot_items)
     start = s.start
     _table(
         lines,
