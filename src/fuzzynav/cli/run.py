@@ -3,6 +3,7 @@
 ::
 
     fuzzynav run paper/c [--controller NAME] [--set KEY=VALUE ...] [--out DIR] [--seed S]
+                         [--robot unicycle|diff-drive|tricycle|ackermann]
                          [--perception oracle|sonar|lidar] [--faults SPEC] [--inflate on|off]
                          [--bag FILE.mcap|FILE.db3 [--ros-distro humble] [--cmd-vel-stamped]]
 
@@ -26,12 +27,16 @@ stdout (it names the perception and faults when they are not the oracle's). Ever
 outcome (``reached``, ``collision``, ``timeout``, ``stuck``) is a result: exit code 0.
 Bad input is exit code 2 with one line on stderr (see :mod:`fuzzynav.cli`). ``--bag``
 also writes the run as a ROS 2 bag (:mod:`fuzzynav.ros.bag`, ``docs/ros2.md``).
+``--robot MODEL`` runs the scenario with another robot model (:mod:`fuzzynav.robot.models`,
+``docs/robots.md``): the scenario's own ``[robot]`` numbers are kept, the new model's
+keys take their defaults unless the scenario's robot is already of that model.
 """
 
 from __future__ import annotations
 
 import argparse
 import contextlib
+import dataclasses
 import json
 import math
 import os
@@ -51,10 +56,12 @@ from fuzzynav.controllers.registry import make_controller
 from fuzzynav.errors import FuzzynavError
 from fuzzynav.metrics import compute_metrics
 from fuzzynav.outdir import first_missing, prepare_out_dir, remove_empty
+from fuzzynav.robot.models import MODELS
 from fuzzynav.ros.options import add_bag_options, bag_from_options
-from fuzzynav.scenarios.loader import load_scenario
+from fuzzynav.scenarios.loader import load_scenario, parse_scenario
 from fuzzynav.scenarios.model import Scenario
 from fuzzynav.scenarios.schema import ScenarioError
+from fuzzynav.scenarios.writer import scenario_to_toml
 from fuzzynav.sensors.faults import NO_FAULTS
 from fuzzynav.sensors.options import add_perception_options, perception_from_options
 from fuzzynav.sim import Trajectory, simulate
@@ -116,6 +123,12 @@ def register(sub: Any) -> None:
     add_perception_options(parser)
     add_bag_options(parser)
     parser.add_argument(
+        "--robot",
+        choices=MODELS,
+        default=None,
+        help="robot model (default: the scenario's [robot] model, else unicycle)",
+    )
+    parser.add_argument(
         "--inflate",
         choices=("on", "off"),
         default=None,
@@ -130,6 +143,8 @@ def handle(args: argparse.Namespace) -> int:
     reading = Reporter("run", quiet=bool(args.quiet))
     with Heartbeat(reading, lambda: f"reading {args.scenario}"):  # 10,000 obstacles: seconds
         scenario = load_scenario(args.scenario)
+    if args.robot is not None:
+        scenario = with_robot_model(scenario, args.robot)
     overrides = parse_set(args.overrides)
     if args.seed is not None and args.seed < 0:
         raise RunInputError(f"--seed: expected an integer >= 0, got {args.seed}")
@@ -204,6 +219,24 @@ def _episode(  # noqa: PLR0917 - the parts handle() has checked, passed on
     if failed:
         raise RunOutputError(f"{failed}; {', '.join(data)} are written in {out}")
     return 0
+
+
+def with_robot_model(scenario: Scenario, model: str) -> Scenario:
+    """``scenario`` with its robot's ``model`` replaced, checked as a file would be.
+
+    Raises:
+        RunInputError: the scenario does not fit the model (e.g. the car's body overlaps an
+            obstacle at the start); one line naming ``--robot``.
+    """
+    if scenario.robot.model == model:
+        return scenario
+    robot = dataclasses.replace(scenario.robot, model=model)
+    changed = dataclasses.replace(scenario, robot=robot)
+    try:
+        checked = parse_scenario(scenario_to_toml(changed), source=scenario.source)
+    except ScenarioError as exc:
+        raise RunInputError(f"--robot {model}: {exc}") from None
+    return dataclasses.replace(checked, source=scenario.source)
 
 
 def _controller(name: str, scenario: Scenario, overrides: Mapping[str, object]) -> Any:

@@ -404,7 +404,7 @@ def _robot(source: str, raw: object) -> RobotSpec:
         key: float(values.get(key, getattr(defaults, key)))
         for key in ("radius", "v_max", "omega_max", *(k.name for k in ROBOT_MODEL_KEYS[model]))
     }
-    return RobotSpec(model=model, **numbers)  # type: ignore[arg-type]
+    return RobotSpec(model=model, **numbers)
 
 
 def _clear_body(source: str, start: Pose, obstacles: tuple[Circle, ...], robot: RobotSpec) -> None:
