@@ -136,7 +136,7 @@ def diff_drive_scale_arrays(
     half = 0.5 * omega * track_width
     fastest = np.maximum(np.abs(v + half), np.abs(v - half))
     over = fastest > max_wheel_speed
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):  # masked rows
         f = np.where(over, max_wheel_speed / fastest, 1.0)
     return np.where(over, v * f, v), np.where(over, omega * f, omega)
 
@@ -159,7 +159,7 @@ def steering_target(
 def _steering_target_arrays(
     v: FloatArray, omega: FloatArray, phi: FloatArray, wheel_base: FloatArray, max_angle: FloatArray
 ) -> FloatArray:
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         target = np.arctan(wheel_base * omega / v)
     standing = np.where(omega == 0.0, phi, np.copysign(max_angle, omega))
     target = np.where(v == 0.0, standing, target)
