@@ -196,6 +196,8 @@ FORBIDDEN = {
     # figures sit below the front ends that draw them: the arrows point one way
     "viz": ("experiments", "cli", "distributed"),
     "distributed": ("cli", "viz", "experiments"),
+    # robot models are pure kinematics and geometry (issue 15): no scenarios, sim, world
+    "robot": ("controllers", "sim", "scenarios", "world", "perception", "cli", "viz"),
 }
 
 
