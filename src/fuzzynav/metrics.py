@@ -11,7 +11,8 @@ radius.
 - ``min_clearance`` / ``mean_clearance`` [m]: over rows ``0..K`` of
   ``min_i (|p_k - c_i| - r_i) - r`` (robot surface to the nearest obstacle surface;
   negative when overlapping; ``inf`` without obstacles). Rows are equally spaced in time,
-  so the mean is a time average.
+  so the mean is a time average. For the Ackermann car (``[robot] model = "ackermann"``)
+  the robot's surface is its rectangle (:mod:`fuzzynav.robot.footprint`, exact).
 - ``max_deviation`` [m]: ``max_k |cross(G - S, p_k - S)| / |G - S|``, the distance from
   the (infinite) start-goal line (distance to ``S`` when ``S = G``).
 - ``mean_abs_curvature`` / ``max_abs_curvature`` [1/m]: of ``|omega_k / v_k|`` over the
@@ -53,6 +54,7 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
+from fuzzynav.robot.footprint import rectangle_clearance_arrays
 from fuzzynav.scenarios.model import Scenario
 from fuzzynav.sim.trajectory import COMPUTE_COLUMN, Trajectory
 from fuzzynav.world import World
@@ -208,6 +210,8 @@ def compute_metrics(trajectory: Trajectory, scenario: Scenario) -> Metrics:
 
     world = World.from_scenario(scenario)
     clearance = world.clearance(x, y, float(scenario.robot.radius))
+    if scenario.robot.model == "ackermann":
+        clearance = _car_clearance(x, y, trajectory.theta, scenario)
 
     v, omega = trajectory.v[:-1], trajectory.omega[:-1]
     moving = v > CURVATURE_MIN_SPEED
@@ -255,4 +259,28 @@ def compute_metrics(trajectory: Trajectory, scenario: Scenario) -> Metrics:
         excess_deviation=excess,
         detour_radius=detour_radius,
         initial_turn=initial_turn,
+    )
+
+
+def _car_clearance(
+    x: np.ndarray, y: np.ndarray, theta: np.ndarray, scenario: Scenario
+) -> np.ndarray:
+    """The Ackermann car's rectangle to the nearest circle, per row [m]."""
+    robot, n = scenario.robot, x.shape[0]
+    circles = scenario.obstacles
+
+    def rows(values: list[float]) -> np.ndarray:
+        return np.broadcast_to(np.array(values, dtype=np.float64), (n, len(circles)))
+
+    return rectangle_clearance_arrays(
+        np.asarray(x, dtype=np.float64),
+        np.asarray(y, dtype=np.float64),
+        np.asarray(theta, dtype=np.float64),
+        np.full(n, 0.5 * robot.wheel_base),
+        np.full(n, robot.length),
+        np.full(n, robot.width),
+        rows([c.x for c in circles]),
+        rows([c.y for c in circles]),
+        rows([c.radius for c in circles]),
+        np.ones((n, len(circles)), dtype=bool),
     )

@@ -30,8 +30,8 @@ def test_rows_table_and_footprint_clearance() -> None:
         )
         for x, y, t in zip(trajectory.x, trajectory.y, trajectory.theta, strict=True)
     )
-    assert footprint_clearance(trajectory, scenario) == expected
-    assert rows[2].min_clearance == expected
+    assert footprint_clearance(trajectory, scenario) == pytest.approx(expected, abs=1e-12)
+    assert rows[2].min_clearance == pytest.approx(expected, abs=1e-12)
     table = table_markdown(rows)
     lines = table.splitlines()
     assert len(lines) == 2 + len(variants)

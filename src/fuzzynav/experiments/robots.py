@@ -27,7 +27,6 @@ import numpy as np
 
 from fuzzynav.controllers.registry import make_controller
 from fuzzynav.metrics import compute_metrics
-from fuzzynav.robot.footprint import rectangle_clearance
 from fuzzynav.scenarios.loader import list_scenarios, load_scenario
 from fuzzynav.scenarios.model import Scenario
 from fuzzynav.sim import Trajectory, simulate
@@ -71,18 +70,10 @@ def with_model(scenario: Scenario, model: str, **numbers: float) -> Scenario:
 def footprint_clearance(trajectory: Trajectory, scenario: Scenario) -> float:
     """Smallest gap [m] between the robot's footprint and an obstacle over the episode.
 
-    The disc of the robot radius (``compute_metrics``' ``min_clearance``) for every model
+    ``compute_metrics``' ``min_clearance``: the disc of the robot radius for every model
     but the Ackermann car, whose rectangle is measured exactly.
     """
-    robot = scenario.robot
-    if robot.model != "ackermann":
-        return compute_metrics(trajectory, scenario).min_clearance
-    circles = tuple((c.x, c.y, c.radius) for c in scenario.obstacles)
-    offset = 0.5 * robot.wheel_base
-    return min(
-        rectangle_clearance(x, y, t, offset, robot.length, robot.width, circles)
-        for x, y, t in zip(trajectory.x, trajectory.y, trajectory.theta, strict=True)
-    )
+    return compute_metrics(trajectory, scenario).min_clearance
 
 
 def robot_rows(
