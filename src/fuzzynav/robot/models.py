@@ -107,10 +107,12 @@ class ModelParams:
 
     @property
     def code(self) -> int:
+        """The model's index in :data:`MODELS`."""
         return _CODE[self.model]
 
     @property
     def steered(self) -> bool:
+        """Whether the model has a steering angle (tricycle, Ackermann)."""
         return self.model in ("tricycle", "ackermann")
 
 
@@ -371,6 +373,7 @@ class BatchRobot:
 
     @classmethod
     def stack(cls, params: Sequence[ModelParams]) -> BatchRobot:
+        """One row per :class:`ModelParams`."""
         return cls(
             np.array([p.code for p in params], dtype=np.intp),
             np.array([p.track_width for p in params], dtype=np.float64),
@@ -384,9 +387,11 @@ class BatchRobot:
 
     @property
     def all_unicycle(self) -> bool:
+        """Whether every row is a unicycle (the loops then keep the unicycle's code path)."""
         return bool((self.code == UNICYCLE).all())
 
     def subset(self, keep: IntArray | NDArray[np.bool_]) -> BatchRobot:
+        """The rows ``keep`` (an index or boolean array)."""
         return BatchRobot(*(getattr(self, f)[keep] for f in self.__slots__))
 
     def clearance(  # noqa: PLR0917
