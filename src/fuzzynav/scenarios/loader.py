@@ -381,15 +381,13 @@ def _robot(source: str, raw: object) -> RobotSpec:
     table = Table((*ROBOT.keys, *ROBOT_MODEL_KEYS[model]))
     if isinstance(raw, Mapping):
         for name in raw:
-            if name not in table.names:
+            owners = [m for m, keys in ROBOT_MODEL_KEYS.items() if name in {k.name for k in keys}]
+            if name not in table.names and owners:  # another model's key: say whose
                 shown = ("model", *table.names)
-                owners = [
-                    m for m, keys in ROBOT_MODEL_KEYS.items() if name in {k.name for k in keys}
-                ]
-                hint = f"; a key of model {' or '.join(owners)}" if owners else ""
                 raise ScenarioError(
                     f"{source}: [robot].{name}: unknown key for model {model!r}"
-                    f"{did_you_mean(name, shown)} (expected one of: {', '.join(shown)}{hint})"
+                    f"{did_you_mean(name, shown)} (expected one of: {', '.join(shown)}; "
+                    f"a key of model {' or '.join(owners)})"
                 )
     values = check_table(source, "[robot]", raw, table)
     _check_extent(source, "[robot]", values, skip=("max_steering_angle", "max_steering_rate"))
