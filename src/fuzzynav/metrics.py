@@ -49,7 +49,7 @@ from __future__ import annotations
 
 import json
 import math
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 
 import numpy as np
 
@@ -186,6 +186,17 @@ def _detour(
     return max_deviation - (r_eff - h), fit_circle(x[near], y[near])
 
 
+def _dynamic_clearance(trajectory: Trajectory, scenario: Scenario) -> np.ndarray:
+    """Clearance per row with every moving obstacle where it was at that row's time."""
+    from fuzzynav.motion.plan import clearance_along  # noqa: PLC0415  # dynamic runs only
+
+    fixed = replace(scenario, obstacles=tuple(c for c in scenario.obstacles if not c.moving))
+    fixed = replace(fixed, crowd=None)
+    x, y = trajectory.x, trajectory.y
+    static = World.from_scenario(fixed).clearance(x, y, float(scenario.robot.radius))
+    return np.minimum(static, clearance_along(scenario, trajectory.t, x, y))
+
+
 def compute_metrics(trajectory: Trajectory, scenario: Scenario) -> Metrics:
     """The metrics of ``trajectory`` run in ``scenario`` (SPEC section 8).
 
@@ -208,6 +219,8 @@ def compute_metrics(trajectory: Trajectory, scenario: Scenario) -> Metrics:
 
     world = World.from_scenario(scenario)
     clearance = world.clearance(x, y, float(scenario.robot.radius))
+    if getattr(scenario, "dynamic", False):  # moving obstacles: each row against its instant
+        clearance = _dynamic_clearance(trajectory, scenario)
 
     v, omega = trajectory.v[:-1], trajectory.omega[:-1]
     moving = v > CURVATURE_MIN_SPEED

@@ -24,6 +24,7 @@ from fuzzynav.errors import did_you_mean
 from fuzzynav.inputs import InputFileError, InputFileNotFoundError, read_text
 from fuzzynav.robot.kinematics import wrap_angle
 from fuzzynav.robot.types import Pose
+from fuzzynav.scenarios.dynamic import crowd_spec, moving_circle
 from fuzzynav.scenarios.model import Circle, ControllerSpec, Goal, RobotSpec, Scenario
 from fuzzynav.scenarios.schema import (
     Key,
@@ -55,6 +56,7 @@ TOP = Table(
         Key("controller", "section"),
         Key("meta", "section"),
         Key("perception", "section"),
+        Key("crowd", "section"),
     )
 )
 ROBOT = Table(
@@ -71,6 +73,11 @@ OBSTACLE = Table(
         Key("x", required=True),
         Key("y", required=True),
         Key("radius", required=True, minimum=0.0),
+        # Moving circles (docs/dynamic.md): checked by fuzzynav.scenarios.dynamic.
+        Key("vx"),
+        Key("vy"),
+        Key("waypoints", "section"),
+        Key("speed", minimum=0.0),
     )
 )
 # [meta]: data about the scenario that plays no part in the episode (a generated world's
@@ -321,13 +328,15 @@ def parse_scenario(text: str, *, source: str = "<string>", default_name: str = "
     for i, raw in enumerate(raw_obstacles):
         o = check_table(source, f"[obstacles][{i}]", raw, OBSTACLE)
         _check_extent(source, f"[obstacles][{i}]", o)
-        obstacles.append(Circle(float(o["x"]), float(o["y"]), float(o["radius"])))
+        circle = Circle(float(o["x"]), float(o["y"]), float(o["radius"]))
+        obstacles.append(moving_circle(source, f"[obstacles][{i}]", raw, o, circle))
     circles = tuple(obstacles)
     _clear(source, "[start]", (start.x, start.y), circles, robot.radius)
     _clear(source, "[goal]", (goal.x, goal.y), circles, robot.radius)
     controller = _controller(source, doc.get("controller", {}))
     meta = check_table(source, "[meta]", doc.get("meta", {}), META)
     inflate = _perception(source, doc.get("perception", {}))
+    crowd = crowd_spec(source, doc.get("crowd"), start, goal)
     base = Scenario(name="", start=start, goal=goal)
     stuck_rule = doc.get("stuck_rule", base.stuck_rule)
     if not isinstance(stuck_rule, bool):
@@ -350,6 +359,7 @@ def parse_scenario(text: str, *, source: str = "<string>", default_name: str = "
         description=str(top.get("description", "")),
         meta=meta,
         inflate=inflate,
+        crowd=crowd,
     )
 
 

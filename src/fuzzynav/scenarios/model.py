@@ -11,16 +11,61 @@ from dataclasses import dataclass, field
 
 from fuzzynav.robot.types import Limits, Pose
 
-__all__ = ["Circle", "ControllerSpec", "Goal", "RobotSpec", "Scenario"]
+__all__ = ["Circle", "ControllerSpec", "CrowdSpec", "Goal", "RobotSpec", "Scenario"]
 
 
 @dataclass(frozen=True, slots=True)
 class Circle:
-    """A circular obstacle: centre ``(x, y)`` [m], ``radius`` [m] > 0."""
+    """A circular obstacle: centre ``(x, y)`` [m], ``radius`` [m] > 0.
+
+    A circle may move (``docs/dynamic.md``; evaluated by :mod:`fuzzynav.motion`): with
+    ``vx, vy`` [m/s] its centre is ``(x + vx t, y + vy t)``; with ``waypoints`` (and
+    ``speed`` [m/s] > 0) it goes round the closed loop ``(x, y) -> waypoints[0] -> ... ->
+    (x, y)`` at constant speed. ``(x, y)`` is always its centre at ``t = 0``.
+    """
 
     x: float
     y: float
     radius: float
+    vx: float = 0.0
+    vy: float = 0.0
+    waypoints: tuple[tuple[float, float], ...] = ()
+    speed: float = 0.0
+
+    @property
+    def moving(self) -> bool:
+        """Whether the centre depends on time."""
+        return bool(self.vx or self.vy or self.waypoints)
+
+
+@dataclass(frozen=True, slots=True)
+class CrowdSpec:
+    """A crowd of circular agents that avoid each other (``[crowd]``, ``docs/dynamic.md``).
+
+    Attributes:
+        model: ``"orca"`` (reciprocal velocity obstacles, van den Berg et al. 2011).
+        agents: number of agents ``K``.
+        seed: their start and turn-back points are drawn from ``default_rng(seed)``.
+        radius: agent radius [m].
+        speed: preferred (and maximal) speed [m/s].
+        region: ``(x_min, y_min, x_max, y_max)`` [m] the points are drawn in.
+        dt: the crowd's own update period [s] (positions are exact between updates: each
+            agent moves at constant velocity over one).
+        time_horizon: ORCA's horizon for agent-agent avoidance [s].
+        neighbor_dist: agents further than this [m] are ignored.
+        max_neighbors: at most this many nearest neighbours are considered.
+    """
+
+    model: str = "orca"
+    agents: int = 0
+    seed: int = 0
+    radius: float = 0.15
+    speed: float = 0.4
+    region: tuple[float, float, float, float] = (0.0, -2.0, 6.0, 2.0)
+    dt: float = 0.1
+    time_horizon: float = 2.0
+    neighbor_dist: float = 3.0
+    max_neighbors: int = 10
 
 
 @dataclass(frozen=True, slots=True)
@@ -77,6 +122,7 @@ class Scenario:
             world's seed, difficulty and shortest path; see ``docs/scenarios.md``).
         inflate: perception's ``r_eff = r_o + r_robot`` (``True``, SPEC 3's default) or the
             paper's literal ``r_eff = r_o`` (``False``; ``[perception] inflate = false``).
+        crowd: a crowd of moving agents (``[crowd]``), or ``None``.
     """
 
     name: str
@@ -94,3 +140,9 @@ class Scenario:
     description: str = ""
     meta: Mapping[str, float | str] = field(default_factory=dict)
     inflate: bool = True
+    crowd: CrowdSpec | None = None
+
+    @property
+    def dynamic(self) -> bool:
+        """Whether any obstacle moves (a moving circle or a crowd)."""
+        return self.crowd is not None or any(c.moving for c in self.obstacles)

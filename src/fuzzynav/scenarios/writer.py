@@ -14,7 +14,7 @@ import os
 from collections.abc import Mapping
 from pathlib import Path
 
-from fuzzynav.scenarios.model import Scenario
+from fuzzynav.scenarios.model import Circle, CrowdSpec, Scenario
 from fuzzynav.scenarios.schema import ScenarioError
 
 __all__ = ["scenario_to_toml", "write_scenario"]
@@ -98,10 +98,48 @@ def scenario_to_toml(scenario: Scenario) -> str:
             "[[obstacles]]",
             {"x": float(c.x), "y": float(c.y), "radius": float(c.radius)},
         )
+        _motion(lines, c)  # nothing for a static circle: its lines stay as they were
     _table(lines, "[controller]", {"name": s.controller.name, **s.controller.params})
     if s.meta:
         _table(lines, "[meta]", dict(s.meta))
+    if s.crowd is not None:
+        _crowd(lines, s.crowd)
     return "\n".join(lines) + "\n"
+
+
+def _motion(lines: list[str], c: Circle) -> None:
+    """A moving circle's keys (docs/dynamic.md), appended to its ``[[obstacles]]`` table."""
+    if c.vx or c.vy:
+        lines.append(f"vx = {_value('[[obstacles]].vx', float(c.vx))}")
+        lines.append(f"vy = {_value('[[obstacles]].vy', float(c.vy))}")
+    if c.waypoints:
+        points = ", ".join(
+            f"[{_value('[[obstacles]].waypoints', float(x))}, "
+            f"{_value('[[obstacles]].waypoints', float(y))}]"
+            for x, y in c.waypoints
+        )
+        lines.append(f"waypoints = [{points}]")
+        lines.append(f"speed = {_value('[[obstacles]].speed', float(c.speed))}")
+
+
+def _crowd(lines: list[str], crowd: CrowdSpec) -> None:
+    _table(
+        lines,
+        "[crowd]",
+        {
+            "model": crowd.model,
+            "agents": int(crowd.agents),
+            "seed": int(crowd.seed),
+            "radius": float(crowd.radius),
+            "speed": float(crowd.speed),
+            "dt": float(crowd.dt),
+            "time_horizon": float(crowd.time_horizon),
+            "neighbor_dist": float(crowd.neighbor_dist),
+            "max_neighbors": int(crowd.max_neighbors),
+        },
+    )
+    region = ", ".join(_value("[crowd].region", float(v)) for v in crowd.region)
+    lines.append(f"region = [{region}]")
 
 
 def write_scenario(scenario: Scenario, path: str | os.PathLike[str]) -> Path:

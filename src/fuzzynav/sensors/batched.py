@@ -243,6 +243,11 @@ class BatchSensorPerception:
         self._calls[episode] = calls + 1
         return np.asarray(self._line[episode, np.maximum(calls - f.delay, 0) % depth])
 
+    def move_circles(self, episode: IntArray, cx: FloatArray, cy: FloatArray) -> None:
+        """The circles of episodes ``episode`` at centres ``cx, cy`` ``(rows, m)`` from now on."""
+        self.cx[episode] = cx
+        self.cy[episode] = cy
+
     def observe(  # noqa: PLR0917  # as BatchPerception.observe, plus its rows
         self,
         rows_perception: object,

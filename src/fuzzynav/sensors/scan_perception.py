@@ -166,6 +166,10 @@ class ScanPerceiver:
         self._limits = (float(scenario.robot.v_max), float(scenario.robot.omega_max))
         self._dt = float(scenario.dt)
 
+    def move_circles(self, cx: FloatArray, cy: FloatArray) -> None:
+        """Scan circles at the centres ``cx, cy`` from now on (moving obstacles, docs/dynamic.md)."""
+        self._cx, self._cy = cx, cy
+
     def observe_xyt(  # noqa: PLR0917  # the simulator's hot path: positional floats
         self, x: float, y: float, theta: float, t: float, v: float, omega: float
     ) -> Observation:

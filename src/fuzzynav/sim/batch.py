@@ -31,7 +31,7 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 from numpy.typing import NDArray
@@ -39,6 +39,7 @@ from numpy.typing import NDArray
 from fuzzynav.controllers.base import Controller
 from fuzzynav.controllers.batched import BatchController, BatchObservation, batch_controller
 from fuzzynav.errors import InputValueError
+from fuzzynav.motion import MotionPlan
 from fuzzynav.robot.kinematics import step_arrays, wrap_angle
 from fuzzynav.scenarios.model import Scenario
 from fuzzynav.sim.rules import (
@@ -47,6 +48,7 @@ from fuzzynav.sim.rules import (
     check_scenario,
     terminal_codes,
 )
+from fuzzynav.sim.moving import frozen_scenarios, plan_of
 from fuzzynav.sim.simulate import (
     INTERNAL_PREFIX,
     NonFiniteCommandError,
@@ -249,6 +251,9 @@ def simulate_batch(
         )
     if n == 0:
         return []
+    plan = plan_of(scenarios)  # None when nothing moves (docs/dynamic.md)
+    if plan is not None:
+        scenarios = frozen_scenarios(scenarios, plan)
     observer = _observer(scenarios, perception, rng, rngs, inflate)
     batch = batch_controller(controller)
     name = str(getattr(controller, "name", type(controller).__name__))
@@ -259,6 +264,7 @@ def simulate_batch(
         record_internals=record_internals,
         progress=progress,
     )
+    run.plan = plan
     run.loop(BatchPerception.from_scenarios(scenarios, inflate=inflate), batch, observer)
     return run.trajectories()
 
@@ -327,6 +333,19 @@ class _Run:
         self.internals: dict[str, FloatArray] = {}
         self.steps = np.zeros(n, dtype=np.intp)
         self.outcome = np.full(n, RUNNING, dtype=np.intp)
+        self.plan: MotionPlan | None = None
+
+    def _at(
+        self, k: int, ids: IntArray, p: BatchPerception, observer: Observer | None
+    ) -> BatchPerception:
+        """``p`` (and a sensor ``observer``) with the obstacles where they are at ``t_k``."""
+        if self.plan is None:
+            return p
+        cx, cy = self.plan.positions(k * p.dt, ids)
+        move = getattr(getattr(observer, "__self__", None), "move_circles", None)
+        if move is not None:
+            move(ids, cx, cy)
+        return replace(p, obstacle_x=cx, obstacle_y=cy)
 
     def _check_ends(
         self, k: int, ids: IntArray, p: BatchPerception, x: FloatArray, y: FloatArray
@@ -362,6 +381,7 @@ class _Run:
         omega_prev = np.zeros(n)
         self.pose[:, 0, :] = x, y, theta
         k = 0
+        p = self._at(0, ids, p, observer)
         running = self._check_ends(0, ids, p, x, y) == RUNNING
         batch.reset(n)
         clock = time.perf_counter
@@ -387,6 +407,7 @@ class _Run:
             v_prev, omega_prev = v, omega
             k += 1
             self.pose[:, k, ids] = x, y, theta
+            p = self._at(k, ids, p, observer)
             running = self._check_ends(k, ids, p, x, y) == RUNNING
 
     def _checked(

@@ -40,6 +40,7 @@ from fuzzynav.perception import OraclePerception
 from fuzzynav.robot.kinematics import step_xyt, wrap_angle
 from fuzzynav.scenarios.model import Scenario
 from fuzzynav.sensors.scan_perception import Perceiver
+from fuzzynav.sim.moving import frozen_scenarios, move_perceiver, move_world, plan_of
 from fuzzynav.sim.rules import RUNNING, EpisodeRules, check_scenario, first_outcome
 from fuzzynav.sim.trajectory import BASE_COLUMNS, COMPUTE_COLUMN, OUTCOMES, Trajectory
 from fuzzynav.world import World
@@ -124,6 +125,9 @@ def simulate(
             f"simulate: rng: expected a numpy.random.Generator or None, got {type(rng).__name__}"
         )
     name = str(getattr(controller, "name", type(controller).__name__))
+    plan = plan_of([scenario])  # None for a static scenario (docs/dynamic.md)
+    if plan is not None:
+        scenario = frozen_scenarios([scenario], plan)[0]
     perceiver: Perceiver
     if perception is None:
         perceiver = OraclePerception.from_scenario(scenario, inflate=inflate)
@@ -192,6 +196,10 @@ def simulate(
         thetas.append(theta)
         v_prev, omega_prev = v, omega
         k += 1
+        if plan is not None:  # the obstacles at t_k, for the checks and the next observation
+            cx, cy = plan.positions(np.array([k * dt]))
+            world = move_world(world, cx[0], cy[0])
+            perceiver = move_perceiver(perceiver, cx[0], cy[0])
         outcome = outcome_at(k)
         if progress is not None and k % PROGRESS_EVERY == 0:
             progress(k, int(rules.max_steps))

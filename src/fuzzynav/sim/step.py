@@ -103,6 +103,11 @@ class StepParams:
         """
         for scenario in scenarios:
             check_scenario(scenario, where="transition")
+            if getattr(scenario, "dynamic", False):
+                raise SimulationError(
+                    f"transition: scenario {scenario.name!r}: expected static obstacles (the "
+                    "step-wise API does not move obstacles yet; simulate and simulate_batch do)"
+                )
         perception = BatchPerception.from_scenarios(scenarios, inflate=inflate)
         m = perception.mask.shape[1]
         if columns is not None and columns != m:
