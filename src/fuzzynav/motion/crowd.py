@@ -134,11 +134,60 @@ class CrowdRollout:
         return a + f[:, None, None] * (b - a)
 
 
+#: Rollouts already made, by what determines them (a pure memo: a crowd depends only on
+#: its spec, the static circles, the robot's start, goal and radius, and the time limit).
+_MEMO: dict[tuple[object, ...], tuple[FloatArray, FloatArray]] = {}
+_MEMO_SIZE = 4096
+
+
+def _key(s: Scenario) -> tuple[object, ...]:
+    statics = tuple((c.x, c.y, c.radius) for c in s.obstacles if not c.moving)
+    robot = (s.start.x, s.start.y, s.goal.x, s.goal.y, s.robot.radius)
+    return (s.crowd, statics, robot, s.time_limit)
+
+
 def rollout(scenarios: Sequence[Scenario]) -> CrowdRollout:
     """Roll the crowds of ``scenarios`` out to their time limits, all episodes at once.
 
-    A scenario without a crowd gets no agents (its row is all padding).
+    A scenario without a crowd gets no agents (its row is all padding). Rollouts are
+    remembered (by crowd, static circles, robot and time limit), and only the new ones
+    are computed, together.
     """
+    keys = [_key(s) if s.crowd is not None and s.crowd.agents else None for s in scenarios]
+    todo = [i for i, key in enumerate(keys) if key is not None and key not in _MEMO]
+    if todo:
+        fresh = _rollout([scenarios[i] for i in todo])
+        if len(_MEMO) + len(todo) > _MEMO_SIZE:
+            _MEMO.clear()
+        for q, i in enumerate(todo):
+            n = scenarios[i].crowd.agents  # type: ignore[union-attr]
+            steps = math.ceil(scenarios[i].time_limit / fresh.dt[q]) + 2
+            _MEMO[keys[i]] = (  # type: ignore[index]
+                fresh.samples[q, :steps, :n].copy(),
+                fresh.radius[q, :n].copy(),
+            )
+    e = len(scenarios)
+    k = max((s.crowd.agents for s in scenarios if s.crowd is not None), default=0)
+    found = [_MEMO[key] if key is not None else None for key in keys]
+    steps = max((f[0].shape[0] for f in found if f is not None), default=1)
+    samples = np.zeros((e, steps, k, 2))
+    radius = np.zeros((e, k))
+    mask = np.zeros((e, k), dtype=bool)
+    dt = np.ones(e)
+    for i, f in enumerate(found):
+        if f is None:
+            continue
+        got, r = f
+        n = got.shape[1]
+        samples[i, : got.shape[0], :n] = got
+        samples[i, got.shape[0] :, :n] = got[-1]
+        radius[i, :n], mask[i, :n] = r, True
+        dt[i] = scenarios[i].crowd.dt  # type: ignore[union-attr]
+    return CrowdRollout(samples, dt, radius, mask)
+
+
+def _rollout(scenarios: Sequence[Scenario]) -> CrowdRollout:
+    """:func:`rollout` without the memo."""
     e = len(scenarios)
     specs = [s.crowd for s in scenarios]
     k = max((c.agents for c in specs if c is not None), default=0)

@@ -207,20 +207,12 @@ def orca_lines(  # noqa: PLR0913, PLR0917
     e, a = active.shape
     rel = position[:, None, :, :] - position[:, :, None, :]  # (E, A_i, A_j, 2): p_j - p_i
     rvel = velocity[:, :, None, :] - velocity[:, None, :, :]  # v_i - v_j
-    dist2 = (rel * rel).sum(axis=3)
+    rx, ry = rel[..., 0], rel[..., 1]
+    wx0, wy0 = rvel[..., 0], rvel[..., 1]
+    d2 = rx * rx + ry * ry
     pair = active[:, :, None] & active[:, None, :] & ~np.eye(a, dtype=bool)[None]
-    pair &= dist2 < (neighbor_dist * neighbor_dist)[:, None, None]
-    key = np.where(pair, dist2, np.inf)
-    most = np.broadcast_to(np.asarray(max_neighbors, dtype=np.intp), (e,))
-    lines = max(min(int(most.max(initial=0)), a - 1), 0)
-    order = np.argsort(key, axis=2, kind="stable")[:, :, :lines]
-    take = np.take_along_axis
-    mask = take(pair, order, 2) & (np.arange(lines)[None, None, :] < most[:, None, None])
-    rx, ry = take(rel[..., 0], order, 2), take(rel[..., 1], order, 2)
-    wx0, wy0 = take(rvel[..., 0], order, 2), take(rvel[..., 1], order, 2)
-    d2 = take(dist2, order, 2)
-    rsum = radius[:, :, None] + take(np.broadcast_to(radius[:, None, :], (e, a, a)), order, 2)
-    coop = take(np.broadcast_to(cooperative[:, None, :], (e, a, a)), order, 2)
+    pair &= d2 < (neighbor_dist * neighbor_dist)[:, None, None]
+    rsum = radius[:, :, None] + radius[:, None, :]
     r2 = rsum * rsum
     inv_tau = (1.0 / time_horizon)[:, None, None]
     inv_dt = (1.0 / dt)[:, None, None]
@@ -234,7 +226,6 @@ def orca_lines(  # noqa: PLR0913, PLR0917
     wlen = np.sqrt(w2)
     safe = np.where(wlen > 0.0, wlen, 1.0)
     ux_c, uy_c = wx / safe, wy / safe
-    cut_dx, cut_dy = uy_c, -ux_c
     cut_scale = rsum * inv - wlen
     leg = np.sqrt(np.maximum(d2 - r2, 0.0))
     left = _det(rx, ry, wx, wy) > 0.0
@@ -242,13 +233,21 @@ def orca_lines(  # noqa: PLR0913, PLR0917
     leg_dx = np.where(left, rx * leg - ry * rsum, -(rx * leg + ry * rsum)) / safe_d2
     leg_dy = np.where(left, rx * rsum + ry * leg, -(-rx * rsum + ry * leg)) / safe_d2
     dot2 = wx0 * leg_dx + wy0 * leg_dy
-    dx = np.where(cutoff, cut_dx, leg_dx)
-    dy = np.where(cutoff, cut_dy, leg_dy)
+    dx = np.where(cutoff, uy_c, leg_dx)
+    dy = np.where(cutoff, -ux_c, leg_dy)
     ux = np.where(cutoff, cut_scale * ux_c, dot2 * leg_dx - wx0)
     uy = np.where(cutoff, cut_scale * uy_c, dot2 * leg_dy - wy0)
-    share = np.where(coop, 0.5, 1.0)
+    share = np.where(cooperative[:, None, :], 0.5, 1.0)
     px = velocity[:, :, None, 0] + share * ux
     py = velocity[:, :, None, 1] + share * uy
+    # The nearest neighbours first (RVO2 keeps them sorted by distance).
+    most = np.broadcast_to(np.asarray(max_neighbors, dtype=np.intp), (e,))
+    lines = max(min(int(most.max(initial=0)), a - 1), 0)
+    order = np.argsort(np.where(pair, d2, np.inf), axis=2, kind="stable")[:, :, :lines]
+    stacked = np.take_along_axis(np.stack((px, py, dx, dy), axis=3), order[..., None], 2)
+    mask = np.take_along_axis(pair, order, 2)
+    mask &= np.arange(lines)[None, None, :] < most[:, None, None]
+    px, py, dx, dy = (stacked[..., q] for q in range(4))
     return px, py, dx, dy, mask
 
 

@@ -141,6 +141,10 @@ def simulate(
     gx, gy = float(scenario.goal.x), float(scenario.goal.y)
     rules = EpisodeRules.from_scenario(scenario)
     window = rules.stuck_steps
+    track = None
+    if plan is not None:  # every obstacle centre at every t_k = k dt, computed at once
+        steps = np.arange(int(rules.max_steps) + 1)
+        track = plan.positions(steps * dt, np.zeros(steps.shape[0], dtype=np.intp))
 
     x, y = float(scenario.start.x), float(scenario.start.y)
     theta = wrap_angle(float(scenario.start.theta))
@@ -196,10 +200,9 @@ def simulate(
         thetas.append(theta)
         v_prev, omega_prev = v, omega
         k += 1
-        if plan is not None:  # the obstacles at t_k, for the checks and the next observation
-            cx, cy = plan.positions(np.array([k * dt]))
-            world = move_world(world, cx[0], cy[0])
-            perceiver = move_perceiver(perceiver, cx[0], cy[0])
+        if track is not None:  # the obstacles at t_k, for the checks and the next observation
+            world = move_world(world, track[0][k], track[1][k])
+            perceiver = move_perceiver(perceiver, track[0][k], track[1][k])
         outcome = outcome_at(k)
         if progress is not None and k % PROGRESS_EVERY == 0:
             progress(k, int(rules.max_steps))
