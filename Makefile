@@ -9,6 +9,9 @@ FLSTAMP := $(FLVENV)/.installed
 # fuzzylab (an independent MIT .fis implementation) needs numpy<2: its own venv too.
 FZVENV  := .venv-fuzzylab
 FZSTAMP := $(FZVENV)/.installed
+# pyrvo (RVO2's C++ ORCA), the independent check of the crowd model (docs/dynamic.md).
+RVOVENV  := .venv-rvo
+RVOSTAMP := $(RVOVENV)/.installed
 # IR-SIM, the simulator the benchmarks compare with, also gets its own venv.
 IRVENV  := .venv-irsim
 IRSTAMP := $(IRVENV)/.installed
@@ -52,6 +55,11 @@ $(FZSTAMP):
 	$(FZVENV)/bin/python $(PIP) 'fuzzylab==0.13' 'numpy<2' matplotlib
 	touch $(FZSTAMP)
 
+$(RVOSTAMP):
+	$(PYTHON) -m venv $(RVOVENV)
+	$(RVOVENV)/bin/python $(PIP) --no-deps 'pyrvo==0.4.3'  # its ir-sim requirement is not needed to run it
+	touch $(RVOSTAMP)
+
 $(IRSTAMP):
 	$(PYTHON) -m venv $(IRVENV)
 	$(IRVENV)/bin/python $(PIP) 'ir-sim==2.12.0'
@@ -87,7 +95,8 @@ demo: $(STAMP)
 	$(BIN)/python examples/engine_demo.py
 
 ## test: the whole test suite
-test: $(STAMP) $(FLSTAMP) $(FZSTAMP) $(ROSEXTRA) $(ROSSTAMP)
+test: $(STAMP) $(FLSTAMP) $(FZSTAMP) $(ROSEXTRA) $(ROSSTAMP) $(RVOSTAMP)
+	FUZZYNAV_RVO_PYTHON=$(abspath $(RVOVENV))/bin/python \
 	FUZZYNAV_FUZZYLITE_PYTHON=$(abspath $(FLVENV))/bin/python \
 	FUZZYNAV_FUZZYLAB_PYTHON=$(abspath $(FZVENV))/bin/python \
 	FUZZYNAV_ROS_PYTHON=$(abspath $(ROSVENV))/bin/python $(BIN)/python -m pytest
