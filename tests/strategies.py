@@ -159,3 +159,28 @@ def input_points(draw: st.DrawFn, engine: Engine) -> dict[str, float]:
         margin = 0.1 * (hi - lo)
         point[v.name] = draw(st.floats(lo - margin, hi + margin, allow_nan=False))
     return point
+
+
+# Moving obstacles (docs/dynamic.md): points on a 1/16 m lattice, loops of distinct points.
+lattice_points = st.tuples(
+    st.integers(-64, 64).map(lambda i: i / 16.0), st.integers(-64, 64).map(lambda i: i / 16.0)
+)
+
+
+@st.composite
+def waypoint_loops(draw: st.DrawFn) -> tuple[tuple[float, float], list[tuple[float, float]], float]:
+    """``(start, waypoints, speed)`` with no two consecutive points of the loop equal."""
+    start = draw(lattice_points)
+    points = draw(st.lists(lattice_points, min_size=1, max_size=6))
+    ring = [start]
+    for p in points:
+        if p != ring[-1]:
+            ring.append(p)
+    if len(ring) == 1:
+        ring.append((start[0] + 1.0, start[1]))
+    if ring[-1] == start:
+        ring[-1] = (start[0], start[1] + 0.5)
+        if len(ring) > 2 and ring[-1] == ring[-2]:
+            ring.pop()
+    speed = draw(st.integers(1, 40).map(lambda i: i / 20.0))
+    return start, ring[1:], speed

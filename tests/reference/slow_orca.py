@@ -155,6 +155,8 @@ def new_velocity(  # noqa: PLR0913, PLR0917
         else:
             w = _add(rv, rel, -1.0 / dt)
             wl = math.hypot(*w)
+            if wl == 0.0:  # coincident centres at rest: no direction to push; no line
+                continue
             unit = (w[0] / wl, w[1] / wl)
             d = (unit[1], -unit[0])
             u = ((rr / dt - wl) * unit[0], (rr / dt - wl) * unit[1])
