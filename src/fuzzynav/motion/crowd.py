@@ -214,7 +214,10 @@ def _rollout(scenarios: Sequence[Scenario]) -> CrowdRollout:
         if c is None or c.agents == 0:
             continue
         robot = (s.start.x, s.start.y, s.goal.x, s.goal.y, s.robot.radius)
-        starts, turns = place_agents(c, statics[i], robot)
+        try:
+            starts, turns = place_agents(c, statics[i], robot)
+        except InputValueError as exc:
+            raise InputValueError(f"{s.source or s.name}: {exc}") from None
         n = c.agents
         pos[i, :n], home[i, :n], target[i, :n] = starts, starts, turns
         radius[i, :n] = c.radius
