@@ -6,6 +6,7 @@
                    [--jobs J] [--resume] [--obstacles K] [--chunk-size C] [--no-plots]
                    [--perception oracle|sonar|lidar] [--faults SPEC] [--stuck on|off]
                    [--scheduler local:N|tcp://HOST:PORT]
+                   [--dynamic K] [--motion mixed|linear|waypoints|crowd]
 
 Writes ``results.csv``, ``timing.csv``, ``summary.csv``, ``summary.md`` and
 ``success_vs_*.png`` into ``DIR`` (see :mod:`fuzzynav.experiments.bench`), prints the
@@ -19,7 +20,9 @@ the no-progress rule off (episodes run to their time limit). ``--scheduler`` run
 chunks on Dask (``local:N`` worker processes, or the scheduler at ``tcp://HOST:PORT``;
 ``$DASK_SCHEDULER_ADDRESS`` when the flag is absent; needs ``pip install
 'fuzzynav[dask]'``): the same seed gives the same ``results.csv`` bytes as a local run
-(``docs/scaling.md``). Bad input: exit code 2, one line on stderr.
+(``docs/scaling.md``). ``--dynamic K`` adds ``K`` moving obstacles to every world
+(:mod:`fuzzynav.worlds.moving`, ``docs/dynamic.md``). Bad input: exit code 2, one line on
+stderr.
 """
 
 from __future__ import annotations
@@ -79,6 +82,15 @@ def register(sub: Any) -> None:
         metavar="ADDR",
         help="run on Dask: local:N or tcp://HOST:PORT ($DASK_SCHEDULER_ADDRESS; dask extra)",
     )
+    parser.add_argument(
+        "--dynamic", metavar="K", type=int, default=0, help="moving obstacles per world (0)"
+    )
+    parser.add_argument(
+        "--motion",
+        choices=("mixed", "linear", "waypoints", "crowd"),
+        default="mixed",
+        help="their kind with --dynamic (mixed: each drawn from the three)",
+    )
     parser.add_argument("--quiet", action="store_true", help="no progress bar on stderr")
     add_perception_options(parser)
     parser.set_defaults(handler=handle)
@@ -107,6 +119,9 @@ def handle(args: argparse.Namespace) -> int:
         OBSTACLES.check(args.obstacles, "--obstacles")
     if args.seed < 0:
         raise BenchError(f"--seed: expected an integer >= 0, got {args.seed}")
+    if args.dynamic < 0:
+        raise BenchError(f"--dynamic: expected an integer >= 0, got {args.dynamic}")
+    OBSTACLES.check(args.dynamic, "--dynamic")
     if args.obstacles is not None and args.obstacles < 0:
         raise BenchError(f"--obstacles: expected an integer >= 0, got {args.obstacles}")
     scheduler = scheduler_from_env(args.scheduler)
@@ -124,6 +139,8 @@ def handle(args: argparse.Namespace) -> int:
         perception=perception.name,
         faults=faults.describe() if faults is not None else "none",
         stuck=args.stuck == "on",
+        dynamic=args.dynamic,
+        motion=args.motion,
     )
     progress = Progress(sys.stderr, quiet=bool(args.quiet))
     tic = time.perf_counter()

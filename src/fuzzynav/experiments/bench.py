@@ -126,6 +126,8 @@ class BenchConfig:
         faults: the sensor faults' canonical text
             (:meth:`fuzzynav.sensors.Faults.describe`), ``"none"`` for none.
         stuck: whether the no-progress rule ends episodes (``--stuck on|off``).
+        dynamic: moving obstacles added to each world (``--dynamic K``; docs/dynamic.md).
+        motion: their kind (``--motion mixed|linear|waypoints|crowd``).
     """
 
     worlds: int
@@ -136,6 +138,8 @@ class BenchConfig:
     perception: str = "oracle"
     faults: str = "none"
     stuck: bool = True
+    dynamic: int = 0
+    motion: str = "mixed"
 
     @property
     def chunks(self) -> int:
@@ -146,7 +150,10 @@ class BenchConfig:
         return range(chunk * self.chunk_size, min(self.worlds, (chunk + 1) * self.chunk_size))
 
     def to_json(self) -> str:
-        return json.dumps({**asdict(self), "controllers": list(self.controllers)}, indent=2) + "\n"
+        data = {**asdict(self), "controllers": list(self.controllers)}
+        if not self.dynamic:  # a static bench's file (and digest) stays as it was
+            del data["dynamic"], data["motion"]
+        return json.dumps(data, indent=2) + "\n"
 
 
 def command(config: BenchConfig) -> str:
@@ -161,6 +168,8 @@ def command(config: BenchConfig) -> str:
         words.append(f"--faults {config.faults}")
     if not config.stuck:
         words.append("--stuck off")
+    if config.dynamic:
+        words.append(f"--dynamic {config.dynamic} --motion {config.motion}")
     return " ".join(words)
 
 
@@ -289,7 +298,11 @@ def compute_chunk(
     worlds = [generate_world(spec, config.seed, i) for i in config.chunk_worlds(chunk)]
     if not config.stuck:
         worlds = [replace(w, scenario=replace(w.scenario, stuck_rule=False)) for w in worlds]
-    l_opt = [optimal_path(w.scenario).length for w in worlds]
+    l_opt = [optimal_path(w.scenario).length for w in worlds]  # of the static world
+    if config.dynamic:
+        from fuzzynav.worlds.moving import add_moving_obstacles  # noqa: PLC0415
+
+        worlds = [add_moving_obstacles(w, spec, config.dynamic, config.motion) for w in worlds]
     result: ChunkResult = {}
     for name in controllers:
         trajectories = _simulate_worlds(config, worlds, make_controller(name), progress)
@@ -401,7 +414,13 @@ def _prepare(
             stored, rewrite = json.loads(config.to_json()), True
         mine = json.loads(config.to_json())
         # A bench.json written before a key existed holds that key's default.
-        defaults = {"perception": "oracle", "faults": "none", "stuck": True}
+        defaults = {
+            "perception": "oracle",
+            "faults": "none",
+            "stuck": True,
+            "dynamic": 0,
+            "motion": "mixed",
+        }
         for key, value in mine.items():
             theirs = stored.get(key, defaults.get(key))
             if theirs != value:
@@ -576,6 +595,14 @@ def _check_config(config: BenchConfig) -> None:
     from fuzzynav.sensors import make_perception  # noqa: PLC0415
 
     make_perception(config.perception, faults=config.faults)  # did-you-mean, bad faults
+    from fuzzynav.worlds.moving import MOTIONS  # noqa: PLC0415
+
+    if isinstance(config.dynamic, bool) or not isinstance(config.dynamic, int) or config.dynamic < 0:
+        raise BenchError(f"bench: dynamic: expected an integer >= 0, got {config.dynamic!r}")
+    if config.motion not in MOTIONS:
+        raise BenchError(
+            f"bench: motion: expected one of: {', '.join(MOTIONS)}, got {config.motion!r}"
+        )
 
 
 def finish(config: BenchConfig, out: Path, *, plots: bool = True) -> None:

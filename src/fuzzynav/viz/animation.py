@@ -147,9 +147,21 @@ def animate(
     times, speedup = frame_times(t_end, fps, max_frames)
 
     movers = []
+    crowd: list[Any] = []  # moving obstacles' patches, per panel (docs/dynamic.md)
+    plan, moving = None, np.zeros(0, dtype=np.intp)
+    if getattr(scenario, "dynamic", False):
+        from fuzzynav.viz.moving import centres_at, moving_columns  # noqa: PLC0415
+
+        plan, moving = moving_columns(scenario)
     for k, (ax, traj, title) in enumerate(zip(axes, trajectories, titles, strict=True)):
         colour = _COLOURS[k % len(_COLOURS)]
+        if plan is not None:
+            for j in moving.tolist():
+                r_j = float(plan.radius[0, j])
+                crowd.append(ax.add_patch(Circle((0.0, 0.0), r_j, fc="C4", ec="0.25", lw=0.8)))
         for o in scenario.obstacles:
+            if o.moving:
+                continue
             ax.add_patch(Circle((o.x, o.y), o.radius, fc="0.62", ec="0.25", lw=0.8))
             ax.add_patch(Circle((o.x, o.y), o.radius + radius, fill=False, ec="0.25", lw=0.6,
                                 ls=(0, (4, 3))))  # fmt: skip
@@ -176,7 +188,7 @@ def animate(
 
     # Blitting: lay out and draw the static scene once, then per frame restore it and draw
     # only the moving artists (a full redraw per frame costs ~10x more).
-    dynamic = [a for m in movers for a in m[2:]] + [clock]
+    dynamic = [a for m in movers for a in m[2:]] + [clock, *crowd]
     for artist in dynamic:
         artist.set_animated(True)
     canvas = fig.canvas
@@ -194,6 +206,11 @@ def animate(
             body.center = (x, y)
             heading.set_data([x, x + radius * math.cos(th)], [y, y + radius * math.sin(th)])
             status.set_text(f"{outcome} at {t[-1]:.2f} s" if i == t.size - 1 else "")
+        if plan is not None:
+            cx, cy = centres_at(plan, moving, np.array([now]))
+            for q, patch in enumerate(crowd):
+                j = q % moving.shape[0]
+                patch.center = (float(cx[0, j]), float(cy[0, j]))
         clock.set_text(f"{scenario.name}: t = {now:5.2f} s{tail}")
         for artist in dynamic:
             fig.draw_artist(artist)

@@ -139,6 +139,10 @@ def plot_trajectory(
     _draw_obstacles_and_goal(ax, scenario)
     ax.plot(x, y, **_PATH, zorder=4, solid_capstyle="round", gid="path")
     _draw_footprints(ax, np.column_stack([x, y, theta]), scenario.robot.radius, footprints)
+    if getattr(scenario, "dynamic", False):  # moving obstacles: tracks, discs at the instants
+        from fuzzynav.viz.moving import draw_moving  # noqa: PLC0415
+
+        draw_moving(ax, scenario, np.asarray(trajectory.t), footprints)
     _draw_start(ax, scenario, _ARROW_FRACTION * span)
     end_marker = _OUTCOME_MARKERS.get(trajectory.outcome, "s")
     ax.plot([x[-1]], [y[-1]], marker=end_marker, **_END, zorder=7, gid="end")
@@ -229,6 +233,8 @@ def _draw_obstacles_and_goal(ax: Axes, scenario: Scenario) -> None:
     if len(obstacles) > _SEPARATE_PATCHES:
         _draw_many_obstacles(ax, scenario)
     for o in obstacles if len(obstacles) <= _SEPARATE_PATCHES else ():
+        if getattr(o, "moving", False):  # drawn where it goes by viz.moving
+            continue
         ax.add_patch(Circle((o.x, o.y), o.radius, **_OBSTACLE, zorder=2, gid="obstacle"))
         outline = o.radius + scenario.robot.radius
         ax.add_patch(Circle((o.x, o.y), outline, **_INFLATED, zorder=2, gid="obstacle-inflated"))
