@@ -196,6 +196,8 @@ FORBIDDEN = {
     # figures sit below the front ends that draw them: the arrows point one way
     "viz": ("experiments", "cli", "distributed"),
     "distributed": ("cli", "viz", "experiments"),
+    # moving obstacles (docs/dynamic.md): below the loops, the world and perception
+    "motion": ("sim", "world", "perception", "sensors", "controllers", "experiments", "cli", "viz"),
 }
 
 

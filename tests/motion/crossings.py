@@ -75,8 +75,16 @@ def run_fuzzynav(job: Job) -> np.ndarray:
     for _ in range(job["steps"]):
         pref = preferred_velocity(pos, goal, speed, dt[:, None])
         vel = orca_velocities(
-            pos, vel, pref, radius, speed, active, active, dt,
-            np.array([job["time_horizon"]]), np.array([job["neighbor_dist"]]),
+            pos,
+            vel,
+            pref,
+            radius,
+            speed,
+            active,
+            active,
+            dt,
+            np.array([job["time_horizon"]]),
+            np.array([job["neighbor_dist"]]),
             job["max_neighbors"],
         )
         pos = pos + vel * dt[:, None, None]

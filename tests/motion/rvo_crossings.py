@@ -18,8 +18,13 @@ def main() -> None:
     job = json.load(sys.stdin)
     dt = job["dt"]
     sim = pyrvo.RVOSimulator(
-        dt, job["neighbor_dist"], job["max_neighbors"], job["time_horizon"],
-        job["time_horizon"], 0.1, 1.0,
+        dt,
+        job["neighbor_dist"],
+        job["max_neighbors"],
+        job["time_horizon"],
+        job["time_horizon"],
+        0.1,
+        1.0,
     )
     ids = []
     for a in job["agents"]:
@@ -36,7 +41,7 @@ def main() -> None:
         out.append(rows)
         if step == job["steps"]:
             break
-        for i, a in zip(ids, job["agents"]):
+        for i, a in zip(ids, job["agents"], strict=False):
             p = sim.get_agent_position(i)
             gx, gy = a["goal"][0] - p.x, a["goal"][1] - p.y
             dist = math.hypot(gx, gy)

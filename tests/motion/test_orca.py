@@ -36,8 +36,12 @@ def crowds(draw: st.DrawFn) -> dict:
         "active": grid(st.sampled_from([True, True, True, False])).astype(bool),
         "cooperative": grid(st.booleans()).astype(bool),
         "dt": np.array(draw(st.lists(st.sampled_from([0.05, 0.1, 0.25]), min_size=e, max_size=e))),
-        "time_horizon": np.array(draw(st.lists(st.sampled_from([1.0, 2.0, 5.0]), min_size=e, max_size=e))),
-        "neighbor_dist": np.array(draw(st.lists(st.sampled_from([1.0, 3.0, 15.0]), min_size=e, max_size=e))),
+        "time_horizon": np.array(
+            draw(st.lists(st.sampled_from([1.0, 2.0, 5.0]), min_size=e, max_size=e))
+        ),
+        "neighbor_dist": np.array(
+            draw(st.lists(st.sampled_from([1.0, 3.0, 15.0]), min_size=e, max_size=e))
+        ),
         "max_neighbors": np.array(draw(st.lists(st.integers(1, 6), min_size=e, max_size=e))),
     }
 
@@ -56,9 +60,16 @@ def test_vectorised_orca_equals_the_slow_twin(c: dict) -> None:
                 assert tuple(got[i, j]) == (0.0, 0.0)
                 continue
             want = slow_orca.new_velocity(
-                q, pos, vel, tuple(c["preferred"][i, j]), [c["radius"][i, k] for k in idx],
-                float(c["max_speed"][i, j]), [bool(c["cooperative"][i, k]) for k in idx],
-                float(c["dt"][i]), float(c["time_horizon"][i]), float(c["neighbor_dist"][i]),
+                q,
+                pos,
+                vel,
+                tuple(c["preferred"][i, j]),
+                [c["radius"][i, k] for k in idx],
+                float(c["max_speed"][i, j]),
+                [bool(c["cooperative"][i, k]) for k in idx],
+                float(c["dt"][i]),
+                float(c["time_horizon"][i]),
+                float(c["neighbor_dist"][i]),
                 int(c["max_neighbors"][i]),
             )
             assert np.hypot(*(got[i, j] - want)) < 1e-9, (i, j, got[i, j], want)
@@ -93,7 +104,9 @@ def test_crowd_is_seeded_clear_and_avoids_everything() -> None:
     again, _ = place_agents(s.crowd, s.obstacles, (0.0, 0.0, 4.0, 0.0, 0.05))
     assert np.array_equal(starts, again)
     other = parse_scenario(CROWD.replace("seed = 7", "seed = 8"))
-    assert not np.array_equal(starts, place_agents(other.crowd, s.obstacles, (0.0, 0.0, 4.0, 0.0, 0.05))[0])
+    assert not np.array_equal(
+        starts, place_agents(other.crowd, s.obstacles, (0.0, 0.0, 4.0, 0.0, 0.05))[0]
+    )
     assert (np.hypot(*(turns - starts).T) >= 1.0).all()
     samples = rollout([s]).samples[0]  # (S + 1, K, 2)
     r = s.crowd.radius

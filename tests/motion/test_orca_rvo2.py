@@ -3,7 +3,8 @@
 pyrvo runs in ``.venv-rvo`` (``make .venv-rvo/.installed``), whose interpreter ``make test``
 passes as ``FUZZYNAV_RVO_PYTHON``. RVO2 computes in single precision (``float``), so the
 paths agree to about 1e-6 m per step and drift apart slowly where the linear programs are
-near-degenerate; the stated tolerance is 1 mm over the whole crossing (12-40 s; measured: below 0.2 mm).
+near-degenerate; the stated tolerance is 1 mm over the whole crossing (12-40 s; measured:
+below 0.2 mm).
 """
 
 from __future__ import annotations
@@ -27,8 +28,12 @@ def _rvo2(job: crossings.Job) -> np.ndarray:
     if not python or not Path(python).exists():
         pytest.fail("FUZZYNAV_RVO_PYTHON is not set or missing: run `make test`")
     done = subprocess.run(
-        [python, str(SCRIPT)], input=json.dumps(job), capture_output=True, text=True,
-        timeout=300, check=False,
+        [python, str(SCRIPT)],
+        input=json.dumps(job),
+        capture_output=True,
+        text=True,
+        timeout=300,
+        check=False,
     )
     assert done.returncode == 0, done.stderr
     return np.array(json.loads(done.stdout))
@@ -41,7 +46,9 @@ def test_orca_follows_rvo2(make: object) -> None:
     theirs = _rvo2(job)
     assert ours.shape == theirs.shape
     gap = np.hypot(*(ours - theirs).transpose(2, 0, 1))
-    assert gap.max() < TOLERANCE, f"largest gap {gap.max():.2e} m at step {gap.argmax() // gap.shape[1]}"
+    assert gap.max() < TOLERANCE, (
+        f"largest gap {gap.max():.2e} m at step {gap.argmax() // gap.shape[1]}"
+    )
     # The crossings are real: every moving agent arrived, and no two discs overlapped
     # (to rounding), though some came within a few millimetres.
     agents = job["agents"]

@@ -34,7 +34,9 @@ def test_constant_velocity_is_exact(start: tuple, velocity: tuple, ts: list[floa
 @given(waypoint_loops(), times)
 def test_loop_matches_the_slow_walk(loop: tuple, t: float) -> None:
     start, points, speed = loop
-    plan = MotionPlan([_scenario(Circle(start[0], start[1], 0.1, waypoints=tuple(points), speed=speed))])
+    plan = MotionPlan(
+        [_scenario(Circle(start[0], start[1], 0.1, waypoints=tuple(points), speed=speed))]
+    )
     x, y = plan.positions(np.array([t]))
     want = slow_motion.loop_position(start, points, speed, t)
     assert math.dist((x[0, 0], y[0, 0]), want) < 1e-9
@@ -70,7 +72,9 @@ def test_static_columns_stay_where_they_are() -> None:
 
 def test_batched_rows_equal_single_plans() -> None:
     a = _scenario(Circle(0.0, 0.0, 0.1, waypoints=((1.0, 0.0), (1.0, 1.0)), speed=0.3))
-    b = _scenario(Circle(2.0, 0.0, 0.1, 0.2, -0.1), Circle(0.0, 1.0, 0.1, waypoints=((0.0, 2.0),), speed=1.0))
+    b = _scenario(
+        Circle(2.0, 0.0, 0.1, 0.2, -0.1), Circle(0.0, 1.0, 0.1, waypoints=((0.0, 2.0),), speed=1.0)
+    )
     both = MotionPlan([a, b])
     t = np.array([3.7, 8.1])
     x, y = both.positions(t)

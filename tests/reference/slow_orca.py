@@ -102,7 +102,7 @@ def lp3(lines: Sequence[Line], begin: int, radius: float, result: Vec) -> Vec:
     return result
 
 
-def new_velocity(  # noqa: PLR0913, PLR0917
+def new_velocity(  # noqa: PLR0917
     i: int,
     pos: Sequence[Vec],
     vel: Sequence[Vec],
@@ -117,11 +117,9 @@ def new_velocity(  # noqa: PLR0913, PLR0917
 ) -> Vec:
     """Agent ``i``'s new velocity among all agents (RVO2's construction)."""
     near = sorted(
-        (
-            (_dot(_add(pos[j], pos[i], -1.0), _add(pos[j], pos[i], -1.0)), j)
-            for j in range(len(pos))
-            if j != i
-        )
+        (_dot(_add(pos[j], pos[i], -1.0), _add(pos[j], pos[i], -1.0)), j)
+        for j in range(len(pos))
+        if j != i
     )
     near = [(d2, j) for d2, j in near if d2 < neighbor_dist * neighbor_dist][:max_neighbors]
     lines: list[Line] = []

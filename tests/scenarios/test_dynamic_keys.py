@@ -10,12 +10,12 @@ from pathlib import Path
 import pytest
 from hypothesis import given
 from hypothesis import strategies as st
+from tests.strategies import lattice_points, waypoint_loops
 
 from fuzzynav.scenarios.loader import parse_scenario
 from fuzzynav.scenarios.model import Circle, CrowdSpec
 from fuzzynav.scenarios.schema import ScenarioError
 from fuzzynav.scenarios.writer import scenario_to_toml
-from tests.strategies import lattice_points, waypoint_loops
 
 HEAD = """
 [start]
@@ -35,7 +35,8 @@ def _refused(text: str) -> str:
     with pytest.raises(ScenarioError) as info:
         parse_scenario(text, source="s.toml")
     message = str(info.value)
-    assert "\n" not in message and message.startswith("s.toml: ")
+    assert "\n" not in message
+    assert message.startswith("s.toml: ")
     return message
 
 
@@ -60,7 +61,10 @@ def test_moving_keys_are_read() -> None:
         ("waypoints = [[3, 1]]", "[obstacles][0].speed: missing required key"),
         ("waypoints = [[3, 1]]\nspeed = 0", "[obstacles][0].speed: expected a number > 0, got 0"),
         ("waypoints = [[3, 1]]\nspeed = -1.0", "expected a number > 0, got -1.0"),
-        ("waypoints = []\nspeed = 1", "[obstacles][0].waypoints: expected an array of at least one"),
+        (
+            "waypoints = []\nspeed = 1",
+            "[obstacles][0].waypoints: expected an array of at least one",
+        ),
         ("waypoints = [3, 1]\nspeed = 1", "[obstacles][0].waypoints[0]: expected a point [x, y]"),
         ("waypoints = [[3, 1, 2]]\nspeed = 1", "[obstacles][0].waypoints[0]: expected a point"),
         ("waypoints = [[3, inf]]\nspeed = 1", "[obstacles][0].waypoints[0]: expected a point"),
@@ -103,10 +107,14 @@ def test_the_command_line_refuses_a_bad_file_with_exit_2(tmp_path: Path) -> None
     bad.write_text(_obstacle("waypoints = [[3, 1]]\nspeed = -2"), encoding="utf-8")
     done = subprocess.run(
         [sys.executable, "-m", "fuzzynav", "run", str(bad), "--out", str(tmp_path / "o")],
-        capture_output=True, text=True, timeout=120, check=False,
+        capture_output=True,
+        text=True,
+        timeout=120,
+        check=False,
     )
     assert done.returncode == 2
-    assert done.stderr.count("\n") == 1 and "[obstacles][0].speed" in done.stderr
+    assert done.stderr.count("\n") == 1
+    assert "[obstacles][0].speed" in done.stderr
     assert not (tmp_path / "o").exists()
 
 
@@ -118,7 +126,13 @@ def test_moving_scenarios_round_trip(loop: tuple, velocity: tuple, agents: int, 
         base,
         obstacles=(
             Circle(2.0, 3.0, 0.2, velocity[0], velocity[1]),
-            Circle(start[0] + 10, start[1], 0.1, waypoints=tuple((x + 10, y) for x, y in points), speed=speed),
+            Circle(
+                start[0] + 10,
+                start[1],
+                0.1,
+                waypoints=tuple((x + 10, y) for x, y in points),
+                speed=speed,
+            ),
         ),
         crowd=CrowdSpec(agents=agents, seed=seed, radius=0.1, region=(-1.0, -2.0, 5.0, 2.5)),
     )
@@ -128,4 +142,6 @@ def test_moving_scenarios_round_trip(loop: tuple, velocity: tuple, agents: int, 
 
 def test_a_static_scenario_is_written_as_before() -> None:
     text = scenario_to_toml(parse_scenario(_obstacle("")))
-    assert "vx" not in text and "waypoints" not in text and "[crowd]" not in text
+    assert "vx" not in text
+    assert "waypoints" not in text
+    assert "[crowd]" not in text

@@ -88,7 +88,10 @@ def error_of(path: Path | str) -> str:
 def test_list_scenarios_gives_the_six_paper_scenes() -> None:
     # and claim 5's pair of SPEC 7 version 2
     assert list_scenarios() == (
-        "claims/far", "claims/near", "dynamic/crossing", *(f"paper/{p}" for p in "abcdef")
+        "claims/far",
+        "claims/near",
+        "dynamic/crossing",
+        *(f"paper/{p}" for p in "abcdef"),
     )
 
 

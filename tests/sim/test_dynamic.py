@@ -135,7 +135,8 @@ def test_min_clearance_is_against_the_obstacles_of_each_instant() -> None:
 
 def test_static_scenarios_never_build_a_plan() -> None:
     static = [load_scenario(n) for n in list_scenarios() if not n.startswith("dynamic/")]
-    assert static and all(plan_of([s]) is None for s in static)
+    assert static
+    assert all(plan_of([s]) is None for s in static)
     assert plan_of([load_scenario("dynamic/crossing")]) is not None
 
 

@@ -597,7 +597,11 @@ def _check_config(config: BenchConfig) -> None:
     make_perception(config.perception, faults=config.faults)  # did-you-mean, bad faults
     from fuzzynav.worlds.moving import MOTIONS  # noqa: PLC0415
 
-    if isinstance(config.dynamic, bool) or not isinstance(config.dynamic, int) or config.dynamic < 0:
+    if (
+        isinstance(config.dynamic, bool)
+        or not isinstance(config.dynamic, int)
+        or config.dynamic < 0
+    ):
         raise BenchError(f"bench: dynamic: expected an integer >= 0, got {config.dynamic!r}")
     if config.motion not in MOTIONS:
         raise BenchError(

@@ -131,7 +131,7 @@ class CrowdRollout:
         f = np.clip(u - k, 0.0, 1.0) if last else np.zeros_like(u)
         a = self.samples[rows, k]
         b = self.samples[rows, np.minimum(k + 1, last)]
-        return a + f[:, None, None] * (b - a)
+        return np.asarray(a + f[:, None, None] * (b - a), dtype=np.float64)
 
 
 #: Rollouts already made, by what determines them (a pure memo: a crowd depends only on

@@ -38,7 +38,7 @@ def _det(ax: FloatArray, ay: FloatArray, bx: FloatArray, by: FloatArray) -> Floa
     return ax * by - ay * bx
 
 
-def _lp1(  # noqa: PLR0913, PLR0917  # the line arrays travel together
+def _lp1(  # noqa: PLR0917  # the line arrays travel together
     px: FloatArray,
     py: FloatArray,
     dx: FloatArray,
@@ -76,7 +76,7 @@ def _lp1(  # noqa: PLR0913, PLR0917  # the line arrays travel together
     return ok, np.stack((p_x + t * d_x, p_y + t * d_y), axis=1)
 
 
-def linear_program_2(  # noqa: PLR0913, PLR0917
+def linear_program_2(  # noqa: PLR0917
     px: FloatArray,
     py: FloatArray,
     dx: FloatArray,
@@ -127,7 +127,7 @@ def linear_program_2(  # noqa: PLR0913, PLR0917
     return fail, result
 
 
-def linear_program_3(  # noqa: PLR0913, PLR0917
+def linear_program_3(  # noqa: PLR0917
     px: FloatArray,
     py: FloatArray,
     dx: FloatArray,
@@ -147,12 +147,20 @@ def linear_program_3(  # noqa: PLR0913, PLR0917
         act = (
             mask[:, i]
             & (begin <= i)
-            & (_det(dx[:, i], dy[:, i], px[:, i] - result[:, 0], py[:, i] - result[:, 1]) > distance)
+            & (
+                _det(dx[:, i], dy[:, i], px[:, i] - result[:, 0], py[:, i] - result[:, 1])
+                > distance
+            )
         )
         if not act.any():
             continue
         idx = np.flatnonzero(act)
-        pxi, pyi, dxi, dyi = px[idx, i : i + 1], py[idx, i : i + 1], dx[idx, i : i + 1], dy[idx, i : i + 1]
+        pxi, pyi, dxi, dyi = (
+            px[idx, i : i + 1],
+            py[idx, i : i + 1],
+            dx[idx, i : i + 1],
+            dy[idx, i : i + 1],
+        )
         pxj, pyj, dxj, dyj = px[idx, :i], py[idx, :i], dx[idx, :i], dy[idx, :i]
         determinant = _det(dxi, dyi, dxj, dyj)
         parallel = np.abs(determinant) <= EPSILON
@@ -175,13 +183,11 @@ def linear_program_3(  # noqa: PLR0913, PLR0917
         fail, point = linear_program_2(qx, qy, ex, ey, qmask, radius[idx], opt, direction=True)
         point = np.where((fail < qmask.sum(axis=1))[:, None], before, point)
         result[idx] = point
-        distance[idx] = _det(
-            dxi[:, 0], dyi[:, 0], pxi[:, 0] - point[:, 0], pyi[:, 0] - point[:, 1]
-        )
+        distance[idx] = _det(dxi[:, 0], dyi[:, 0], pxi[:, 0] - point[:, 0], pyi[:, 0] - point[:, 1])
     return result
 
 
-def orca_lines(  # noqa: PLR0913, PLR0917
+def orca_lines(  # noqa: PLR0917
     position: FloatArray,
     velocity: FloatArray,
     radius: FloatArray,
@@ -251,7 +257,7 @@ def orca_lines(  # noqa: PLR0913, PLR0917
     return px, py, dx, dy, mask
 
 
-def orca_velocities(  # noqa: PLR0913, PLR0917
+def orca_velocities(  # noqa: PLR0917
     position: FloatArray,
     velocity: FloatArray,
     preferred: FloatArray,
@@ -270,7 +276,14 @@ def orca_velocities(  # noqa: PLR0913, PLR0917
     """
     e, a = active.shape
     px, py, dx, dy, mask = orca_lines(
-        position, velocity, radius, active, cooperative, dt, time_horizon, neighbor_dist,
+        position,
+        velocity,
+        radius,
+        active,
+        cooperative,
+        dt,
+        time_horizon,
+        neighbor_dist,
         max_neighbors,
     )
     lines = mask.shape[2]

@@ -156,9 +156,7 @@ def snapshot(scenario: Scenario, plan: MotionPlan | None = None, t: float = 0.0)
     return replace(scenario, obstacles=circles, crowd=None)
 
 
-def clearance_along(
-    scenario: Scenario, t: FloatArray, x: FloatArray, y: FloatArray
-) -> FloatArray:
+def clearance_along(scenario: Scenario, t: FloatArray, x: FloatArray, y: FloatArray) -> FloatArray:
     """The moving obstacles' part of the clearance of the robot at ``(x, y)`` at times ``t``.
 
     ``min_j |p - c_j(t)| - r_j - r_robot`` over the moving circles and crowd agents of

@@ -105,8 +105,7 @@ def moving_circle(
             )
     if "speed" not in raw:
         raise ScenarioError(
-            f"{source}: {where}.speed: missing required key with waypoints "
-            "(expected a number > 0)"
+            f"{source}: {where}.speed: missing required key with waypoints (expected a number > 0)"
         )
     speed = float(checked["speed"])  # type: ignore[arg-type]
     return Circle(base.x, base.y, base.radius, waypoints=tuple(loop), speed=speed)
@@ -153,8 +152,8 @@ def crowd_spec(source: str, raw: object, start: Pose, goal: Goal) -> CrowdSpec |
         )
     else:
         ok = isinstance(region_raw, list) and len(region_raw) == 4
-        lo = _pair(source, "[crowd].region", region_raw[:2]) if ok else (0.0, 0.0)  # type: ignore[index]
-        hi = _pair(source, "[crowd].region", region_raw[2:]) if ok else (0.0, 0.0)  # type: ignore[index]
+        lo = _pair(source, "[crowd].region", region_raw[:2]) if ok else (0.0, 0.0)
+        hi = _pair(source, "[crowd].region", region_raw[2:]) if ok else (0.0, 0.0)
         if not ok or not (hi[0] > lo[0] and hi[1] > lo[1]):
             raise ScenarioError(
                 f"{source}: [crowd].region: expected [x_min, y_min, x_max, y_max] with "
@@ -162,7 +161,7 @@ def crowd_spec(source: str, raw: object, start: Pose, goal: Goal) -> CrowdSpec |
             )
         region = (lo[0], lo[1], hi[0], hi[1])
     base = CrowdSpec()
-    spec = CrowdSpec(
+    return CrowdSpec(
         model=model,
         agents=agents,
         seed=seed,
@@ -174,4 +173,3 @@ def crowd_spec(source: str, raw: object, start: Pose, goal: Goal) -> CrowdSpec |
         neighbor_dist=float(checked.get("neighbor_dist", base.neighbor_dist)),
         max_neighbors=neighbors,
     )
-    return spec

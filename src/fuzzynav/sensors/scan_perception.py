@@ -167,7 +167,7 @@ class ScanPerceiver:
         self._dt = float(scenario.dt)
 
     def move_circles(self, cx: FloatArray, cy: FloatArray) -> None:
-        """Scan circles at the centres ``cx, cy`` from now on (moving obstacles, docs/dynamic.md)."""
+        """Scan circles at ``cx, cy`` from now on (moving obstacles, docs/dynamic.md)."""
         self._cx, self._cy = cx, cy
 
     def observe_xyt(  # noqa: PLR0917  # the simulator's hot path: positional floats

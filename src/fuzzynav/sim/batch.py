@@ -42,13 +42,13 @@ from fuzzynav.errors import InputValueError
 from fuzzynav.motion import MotionPlan
 from fuzzynav.robot.kinematics import step_arrays, wrap_angle
 from fuzzynav.scenarios.model import Scenario
+from fuzzynav.sim.moving import frozen_scenarios, plan_of
 from fuzzynav.sim.rules import (
     RUNNING,
     EpisodeRules,
     check_scenario,
     terminal_codes,
 )
-from fuzzynav.sim.moving import frozen_scenarios, plan_of
 from fuzzynav.sim.simulate import (
     INTERNAL_PREFIX,
     NonFiniteCommandError,

@@ -56,13 +56,11 @@ def move_perceiver(perceiver: P, cx: np.ndarray, cy: np.ndarray) -> P:
     """``perceiver`` seeing the circles at centres ``cx, cy`` (oracle or a sensor's)."""
     if isinstance(perceiver, OraclePerception):
         r_eff = perceiver.effective_radius.tolist()
-        moved = replace(
+        return replace(
             perceiver,
             obstacle_x=cx,
             obstacle_y=cy,
             circles=tuple(zip(cx.tolist(), cy.tolist(), r_eff, strict=True)),
         )
-        return moved  # type: ignore[return-value]
     perceiver.move_circles(cx, cy)  # type: ignore[attr-defined]
     return perceiver
-

@@ -144,7 +144,8 @@ def simulate(
     track = None
     if plan is not None:  # every obstacle centre at every t_k = k dt, computed at once
         steps = np.arange(int(rules.max_steps) + 1)
-        track = plan.positions(steps * dt, np.zeros(steps.shape[0], dtype=np.intp))
+        times = np.asarray(steps * dt, dtype=np.float64)
+        track = plan.positions(times, np.zeros(steps.shape[0], dtype=np.intp))
 
     x, y = float(scenario.start.x), float(scenario.start.y)
     theta = wrap_angle(float(scenario.start.theta))

@@ -19,8 +19,8 @@ __all__ = ["centres_at", "draw_moving", "moving_columns"]
 
 FloatArray = NDArray[np.float64]
 
-_MOVING = {"fc": "C4", "ec": "C4", "alpha": 0.18, "lw": 0.8}
-_TRACK = {"color": "C4", "lw": 0.9, "ls": ":", "alpha": 0.8}
+_MOVING: dict[str, Any] = {"fc": "C4", "ec": "C4", "alpha": 0.18, "lw": 0.8}
+_TRACK: dict[str, Any] = {"color": "C4", "lw": 0.9, "ls": ":", "alpha": 0.8}
 
 
 def moving_columns(scenario: Scenario) -> tuple[Any, NDArray[np.intp]]:
@@ -33,7 +33,9 @@ def moving_columns(scenario: Scenario) -> tuple[Any, NDArray[np.intp]]:
     return plan, np.flatnonzero(np.array(moving, dtype=bool))
 
 
-def centres_at(plan: Any, columns: NDArray[np.intp], t: FloatArray) -> tuple[FloatArray, FloatArray]:
+def centres_at(
+    plan: Any, columns: NDArray[np.intp], t: FloatArray
+) -> tuple[FloatArray, FloatArray]:
     """Centres ``(T, c)`` of the moving ``columns`` at times ``t`` ``(T,)`` [s]."""
     t = np.asarray(t, dtype=np.float64)
     x, y = plan.positions(t, np.zeros(t.shape[0], dtype=np.intp))
@@ -56,13 +58,17 @@ def draw_moving(ax: Any, scenario: Scenario, t: FloatArray, count: int) -> None:
         return
     rows = np.unique(np.linspace(0, t.shape[0] - 1, count).round().astype(int))
     radius = plan.radius[0, columns]
-    discs = [
-        Circle((x[i, j], y[i, j]), radius[j]) for i in rows for j in range(columns.shape[0])
-    ]
+    discs = [Circle((x[i, j], y[i, j]), radius[j]) for i in rows for j in range(columns.shape[0])]
     ax.add_collection(PatchCollection(discs, **_MOVING, zorder=3, gid="moving-obstacles"))
     for n, i in enumerate(rows):
         for j in range(columns.shape[0]):
             ax.text(
-                x[i, j], y[i, j], str(n), fontsize=6, ha="center", va="center", color="C4",
+                x[i, j],
+                y[i, j],
+                str(n),
+                fontsize=6,
+                ha="center",
+                va="center",
+                color="C4",
                 clip_on=True,
             )

@@ -93,18 +93,18 @@ def add_moving_obstacles(
         InputValueError: an unknown ``motion`` or a negative ``count``.
     """
     if motion not in MOTIONS:
-        raise InputValueError(
-            f"--motion: expected one of: {', '.join(MOTIONS)}, got {motion!r}"
-        )
+        raise InputValueError(f"--motion: expected one of: {', '.join(MOTIONS)}, got {motion!r}")
     if count < 0:
         raise InputValueError(f"--dynamic: expected an integer >= 0, got {count}")
     if count == 0:
         return world
     rng = moving_rng(world.seed, world.index)
     scenario = world.scenario
-    kinds = [motion] * count if motion != "mixed" else [
-        _KINDS[int(rng.integers(0, 3))] for _ in range(count)
-    ]
+    kinds = (
+        [motion] * count
+        if motion != "mixed"
+        else [_KINDS[int(rng.integers(0, 3))] for _ in range(count)]
+    )
     circles = list(scenario.obstacles)
     agents = 0
     for kind in kinds:
