@@ -198,6 +198,8 @@ FORBIDDEN = {
     "distributed": ("cli", "viz", "experiments"),
     # robot models are pure kinematics and geometry (issue 15): no scenarios, sim, world
     "robot": ("controllers", "sim", "scenarios", "world", "perception", "cli", "viz"),
+    # moving obstacles (docs/dynamic.md): below the loops, the world and perception
+    "motion": ("sim", "world", "perception", "sensors", "controllers", "experiments", "cli", "viz"),
 }
 
 

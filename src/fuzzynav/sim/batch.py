@@ -32,7 +32,7 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 from numpy.typing import NDArray
@@ -40,9 +40,11 @@ from numpy.typing import NDArray
 from fuzzynav.controllers.base import Controller
 from fuzzynav.controllers.batched import BatchController, BatchObservation, batch_controller
 from fuzzynav.errors import InputValueError
+from fuzzynav.motion import MotionPlan
 from fuzzynav.robot.kinematics import step_arrays, wrap_angle
 from fuzzynav.robot.models import BatchRobot
 from fuzzynav.scenarios.model import Scenario
+from fuzzynav.sim.moving import frozen_scenarios, plan_of
 from fuzzynav.sim.rules import (
     RUNNING,
     EpisodeRules,
@@ -251,6 +253,9 @@ def simulate_batch(
         )
     if n == 0:
         return []
+    plan = plan_of(scenarios)  # None when nothing moves (docs/dynamic.md)
+    if plan is not None:
+        scenarios = frozen_scenarios(scenarios, plan)
     observer = _observer(scenarios, perception, rng, rngs, inflate)
     batch = batch_controller(controller)
     name = str(getattr(controller, "name", type(controller).__name__))
@@ -261,6 +266,7 @@ def simulate_batch(
         record_internals=record_internals,
         progress=progress,
     )
+    run.plan = plan
     run.loop(BatchPerception.from_scenarios(scenarios, inflate=inflate), batch, observer)
     return run.trajectories()
 
@@ -334,6 +340,19 @@ class _Run:
         robot = BatchRobot.stack([s.robot.model_params for s in scenarios])
         self.robot = None if robot.all_unicycle else robot
         self.steer = np.zeros((rows_max, n)) if self.robot is not None else None
+        self.plan: MotionPlan | None = None
+
+    def _at(
+        self, k: int, ids: IntArray, p: BatchPerception, observer: Observer | None
+    ) -> BatchPerception:
+        """``p`` (and a sensor ``observer``) with the obstacles where they are at ``t_k``."""
+        if self.plan is None:
+            return p
+        cx, cy = self.plan.positions(k * p.dt, ids)
+        move = getattr(getattr(observer, "__self__", None), "move_circles", None)
+        if move is not None:
+            move(ids, cx, cy)
+        return replace(p, obstacle_x=cx, obstacle_y=cy)
 
     def _clearance(
         self, ids: IntArray, p: BatchPerception, pose: tuple[FloatArray, FloatArray, FloatArray]
@@ -386,6 +405,7 @@ class _Run:
         self.pose[:, 0, :] = x, y, theta
         k = 0
         robot, phi = self.robot, np.zeros(n)
+        p = self._at(0, ids, p, observer)
         running = self._check_ends(0, ids, p, x, y, theta) == RUNNING
         batch.reset(n)
         clock = time.perf_counter
@@ -416,6 +436,7 @@ class _Run:
             v_prev, omega_prev = v, omega
             k += 1
             self.pose[:, k, ids] = x, y, theta
+            p = self._at(k, ids, p, observer)
             if robot is None:
                 running = self._check_ends(k, ids, p, x, y) == RUNNING
             else:

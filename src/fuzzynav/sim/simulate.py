@@ -45,6 +45,7 @@ from fuzzynav.robot.kinematics import step_xyt, wrap_angle
 from fuzzynav.robot.models import model_step
 from fuzzynav.scenarios.model import Scenario
 from fuzzynav.sensors.scan_perception import Perceiver
+from fuzzynav.sim.moving import frozen_scenarios, move_perceiver, move_world, plan_of
 from fuzzynav.sim.rules import RUNNING, EpisodeRules, check_scenario, first_outcome
 from fuzzynav.sim.trajectory import BASE_COLUMNS, COMPUTE_COLUMN, OUTCOMES, Trajectory
 from fuzzynav.world import World
@@ -129,6 +130,9 @@ def simulate(
             f"simulate: rng: expected a numpy.random.Generator or None, got {type(rng).__name__}"
         )
     name = str(getattr(controller, "name", type(controller).__name__))
+    plan = plan_of([scenario])  # None for a static scenario (docs/dynamic.md)
+    if plan is not None:
+        scenario = frozen_scenarios([scenario], plan)[0]
     perceiver: Perceiver
     if perception is None:
         perceiver = OraclePerception.from_scenario(scenario, inflate=inflate)
@@ -144,6 +148,11 @@ def simulate(
     model = scenario.robot.model_params
     other_model = model.model != "unicycle"
     clearance = _footprint_clearance(scenario, world)
+    track = None
+    if plan is not None:  # every obstacle centre at every t_k = k dt, computed at once
+        steps = np.arange(int(rules.max_steps) + 1)
+        times = np.asarray(steps * dt, dtype=np.float64)
+        track = plan.positions(times, np.zeros(steps.shape[0], dtype=np.intp))
 
     x, y = float(scenario.start.x), float(scenario.start.y)
     theta = wrap_angle(float(scenario.start.theta))
@@ -203,6 +212,10 @@ def simulate(
         thetas.append(theta)
         v_prev, omega_prev = v, omega
         k += 1
+        if track is not None:  # the obstacles at t_k, for the checks and the next observation
+            world = move_world(world, track[0][k], track[1][k])
+            perceiver = move_perceiver(perceiver, track[0][k], track[1][k])
+            clearance = _footprint_clearance(scenario, world)
         outcome = outcome_at(k)
         if progress is not None and k % PROGRESS_EVERY == 0:
             progress(k, int(rules.max_steps))
@@ -241,7 +254,15 @@ def _footprint_clearance(
     r_robot = float(robot.radius)
     if robot.model != "ackermann":
         return lambda x, y, _theta: world.point_clearance(x, y, r_robot)
-    circles = tuple((c.x, c.y, c.radius) for c in scenario.obstacles)
+    # The world's circles (where they are now, when they move), in the scenario's order.
+    circles = tuple(
+        zip(
+            world.circle_x.tolist(),
+            world.circle_y.tolist(),
+            world.circle_radius.tolist(),
+            strict=True,
+        )
+    )
     offset, length, width = 0.5 * robot.wheel_base, robot.length, robot.width
     return lambda x, y, theta: rectangle_clearance(x, y, theta, offset, length, width, circles)
 
