@@ -29,10 +29,8 @@ CONFIGS = [
     ("dwa", {}),
     ("vfh", {}),
 ]
-SLOW = {"dwa", "vfh"}  # many rollouts or beams per step: fewer scenes
-#: Found, not fixed here (their modules belong to other work): dwa's and vfh's paths in a
-#: mirrored random world differ (dwa: 1.4e-4 m in x in world 0 of seed 21); see docs/paper.md.
-NOT_MIRRORED = {"dwa", "vfh"}
+SLOW = {"dwa", "vfh"}  # many rollouts or beams per step: fewer random worlds here
+#: (their batched twins run more of them below).
 
 
 def mirrored(scenario: Scenario) -> Scenario:
@@ -52,24 +50,11 @@ def random_worlds(n: int) -> list[Scenario]:
 
 
 def scenes(name: str) -> list[Scenario]:
-    paper = [load_scenario(f"paper/{s}") for s in ("ae" if name in SLOW else "abcdef")]
+    paper = [load_scenario(f"paper/{s}") for s in "abcdef"]
     return paper + random_worlds(1 if name in SLOW else 4)
 
 
-@pytest.mark.parametrize(
-    ("name", "params"),
-    [
-        pytest.param(
-            n,
-            p,
-            marks=pytest.mark.xfail(strict=True, reason=f"finding: {n} is not mirror-symmetric"),
-        )
-        if n in NOT_MIRRORED
-        else (n, p)
-        for n, p in CONFIGS
-    ],
-    ids=str,
-)
+@pytest.mark.parametrize(("name", "params"), CONFIGS, ids=str)
 def test_the_mirrored_world_gives_the_mirrored_path(name: str, params: dict[str, str]) -> None:
     for scenario in scenes(name):
         y0 = float(scenario.start.y)
@@ -84,14 +69,36 @@ def test_the_mirrored_world_gives_the_mirrored_path(name: str, params: dict[str,
         np.testing.assert_allclose(two.v, one.v, rtol=0, atol=TOLERANCE, err_msg=where)
 
 
-SYMMETRIC = {  # documented in docs/controllers.md ("Symmetry")
+@pytest.mark.parametrize("name", sorted(SLOW))
+def test_the_batched_twin_gives_the_mirrored_path(name: str) -> None:
+    """The batched dwa and vfh (as the bench runs them), in 8 random worlds at once."""
+    from fuzzynav.sim.batch import simulate_batch
+
+    worlds = random_worlds(8)
+    runs = simulate_batch([*worlds, *map(mirrored, worlds)], make_controller(name))
+    for scenario, one, two in zip(worlds, runs[:8], runs[8:], strict=True):
+        y0 = float(scenario.start.y)
+        assert one.outcome == two.outcome, scenario.name
+        assert len(one) == len(two), scenario.name
+        np.testing.assert_allclose(two.x, one.x, rtol=0, atol=TOLERANCE, err_msg=scenario.name)
+        np.testing.assert_allclose(two.y, 2 * y0 - one.y, rtol=0, atol=TOLERANCE)
+        np.testing.assert_allclose(two.omega, -one.omega, rtol=0, atol=TOLERANCE)
+
+
+SYMMETRIC = {  # documented in docs/controllers.md ("Symmetry" and "Ties")
     ("fuzzy", "front=all"): "reached",
     ("fuzzy", "front=cone"): "reached",
     ("fuzzy", "front=cos"): "collision",
     ("fuzzy", "speed_law=pause"): "reached",
     ("spf", ""): "collision",
     ("fajen-warren", ""): "collision",
+    ("apf", ""): "reached",
+    ("dwa", ""): "reached",
+    ("vfh", ""): "reached",
 }
+#: The side of the first turn, where a tie rule (not rounding) decides it: dwa's and vfh's
+#: documented right turn; apf's force points straight back, ``atan2(+0, F_x < 0) = +pi``.
+FIRST_TURN = {"apf": 1.0, "dwa": -1.0, "vfh": -1.0}
 
 
 @pytest.mark.parametrize(("name", "params"), list(SYMMETRIC), ids=str)
@@ -99,13 +106,20 @@ def test_an_obstacle_exactly_on_the_line(name: str, params: str) -> None:
     """The symmetric world: the potential models' obstacle term vanishes at phi_o = 0, so
     they drive straight into it; the fuzzy centroids at bearing 0 are 0 only to rounding
     (about 4e-16 rad/s), which the unstable equilibrium amplifies: the robot holds the line
-    for seconds, then leaves it and passes, or with front=cos grazes the obstacle."""
+    for seconds, then leaves it and passes, or with front=cos grazes the obstacle. apf,
+    dwa and vfh hold the line exactly until a tie rule sends them to a documented side."""
     scenario = dataclasses.replace(load_scenario("paper/c"), obstacles=(Circle(2.0, 0.0, 0.3),))
     kwargs = dict(item.split("=") for item in params.split()) if params else {}
     trajectory = simulate(scenario, make_controller(name, **kwargs))
     assert trajectory.outcome == SYMMETRIC[(name, params)]
     y = np.asarray(trajectory.y)
-    if name != "fuzzy":
+    omega = np.asarray(trajectory.omega)
+    if name in FIRST_TURN:
+        first = int(np.flatnonzero(omega != 0.0)[0])
+        assert np.all(y[: first + 1] == 0.0)  # exact symmetry until the tie is broken
+        assert np.sign(omega[first]) == FIRST_TURN[name]
+        assert np.abs(y).max() > 0.1  # and the obstacle is passed, not hit
+    elif name != "fuzzy":
         assert np.all(y == 0.0)  # exact symmetry: never a turn
     else:
         assert abs(float(trajectory.omega[0])) < 1e-12  # the equilibrium, to rounding

@@ -23,7 +23,14 @@ import numpy as np
 from numpy.typing import NDArray
 
 from fuzzynav.controllers.batched import BatchCommand, BatchObservation
-from fuzzynav.controllers.dwa import _K_FLOOR, DynamicWindow
+from fuzzynav.controllers.dwa import (
+    _K_FLOOR,
+    DynamicWindow,
+    away_side,
+    line_clearance,
+    pick_best,
+    window_samples,
+)
 
 __all__ = ["BatchDynamicWindow", "batch_arc_clearance"]
 
@@ -61,6 +68,7 @@ def batch_arc_clearance(  # noqa: PLR0917  # the arcs, the pairs and the cap
         return np.full(v.shape, cap)
     with np.errstate(divide="ignore", invalid="ignore"):
         k_all = np.where(moving, omega / np.where(moving, v, 1.0), 0.0)
+    straight = k_all == 0.0
     k_all = np.where(np.abs(k_all) < _K_FLOOR, np.where(k_all < 0.0, -_K_FLOOR, _K_FLOOR), k_all)
     s_count = v.shape[1]
     k = k_all[pair_row]  # (P, S)
@@ -93,6 +101,10 @@ def batch_arc_clearance(  # noqa: PLR0917  # the arcs, the pairs and the cap
     with np.errstate(invalid="ignore"):  # NaN from inside a circle, as in the single path
         np.minimum.at(per_row, pair_row[p_i] * s_count + s_i, length)
     per_row = per_row.reshape(rows, s_count)
+    if straight.any():  # omega = 0: the straight line's formula, as the single controller
+        line = np.full(rows, np.inf)
+        np.minimum.at(line, pair_row, line_clearance(ox, oy, radius))
+        per_row = np.where(straight, line[:, None], per_row)
     return np.where(moving, np.minimum(per_row, cap), cap)
 
 
@@ -112,7 +124,7 @@ class BatchDynamicWindow:
         self.params = controller.params
         self._n_v, self._n_w = controller._n_v, controller._n_w
         self._fv = controller._fv
-        self._fw = controller._fw
+        self._gw = controller._gw
 
     def reset(self, n: int) -> None:
         """Nothing to reset."""
@@ -126,7 +138,7 @@ class BatchDynamicWindow:
         w_lo = np.minimum(np.maximum(-o.omega_max, o.omega - p.alpha_max * o.dt), o.omega_max)
         w_hi = np.maximum(np.minimum(o.omega_max, o.omega + p.alpha_max * o.dt), w_lo)
         v = v_lo[:, None] + (v_hi - v_lo)[:, None] * self._fv
-        omega = w_lo[:, None] + (w_hi - w_lo)[:, None] * self._fw
+        omega = window_samples(w_lo, w_hi, self._gw)
         reach = o.obstacle_radius + (o.robot_radius[:, None] + p.margin)
         keep = o.obstacle_mask & (o.obstacle_distance - reach <= p.dist_max + _CULL_MARGIN)
         pair_row, pair_col = np.nonzero(keep)
@@ -146,14 +158,19 @@ class BatchDynamicWindow:
         gx = (o.d_g * np.cos(o.phi_g))[:, None]
         gy = (o.d_g * np.sin(o.phi_g))[:, None]
         err = np.arctan2(gy - y, gx - x) - omega * t
-        err = np.abs(np.mod(err + math.pi, _TWO_PI) - math.pi)
+        err = np.abs(np.mod(np.abs(err) + math.pi, _TWO_PI) - math.pi)
         heading = 1.0 - err / math.pi
         velocity = v / p.v0
         admissible = v * o.dt[:, None] + v * v / (2.0 * p.a_max) <= dist
         score = p.alpha * heading + p.beta * (dist / p.dist_max) + p.gamma * velocity
         score = np.where(admissible, score, -np.inf)
         any_ok = admissible.any(axis=1)
-        best = np.where(any_ok, score.argmax(axis=1), dist[:, : self._n_w].argmax(axis=1))
+        w = self._n_w
+        away = away_side(
+            o.obstacle_distance, o.obstacle_radius, o.obstacle_bearing, o.obstacle_mask
+        )
+        brake = pick_best(dist[:, :w], v[:, :w], omega[:, :w], away)
+        best = np.where(any_ok, pick_best(score, v, omega, away), brake)
         r = np.arange(o.rows)
         internals = {
             "dist": dist[r, best],

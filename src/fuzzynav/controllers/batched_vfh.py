@@ -8,12 +8,13 @@ docstring), for all rows at once:
   lidar scan of each row's obstacle circles, cast for all rows together
   (:func:`fuzzynav.sensors.batch_rays.batch_ray_ranges`; circles farther than the active
   window are skipped: their ranges exceed the window, and VFH ignores such returns);
-* the histograms: one ``bincount`` over ``(row, bin)`` (the returns of each row are added
-  in beam order, as the single controller adds them, so each bin's sum is the same
-  number), one ``cumsum`` per row;
+* the histograms: one ``bincount`` over ``(row, bin)`` of the quantised magnitudes
+  (integers: the sums are exact, so each bin is the single controller's number), one
+  ``cumsum`` per row;
 * the valleys: runs of free sectors found for all rows from the flattened edges of the
   rotated free masks; candidates listed in the single controller's order (valleys by
-  position, then right border, left border, target) and the first cheapest chosen.
+  position, then right border, left border, target), the cheapest chosen with the single
+  controller's tie rule (nearest the heading, then the side of smaller mass, then right).
 """
 
 from __future__ import annotations
@@ -24,7 +25,13 @@ import numpy as np
 from numpy.typing import NDArray
 
 from fuzzynav.controllers.batched import BatchCommand, BatchObservation
-from fuzzynav.controllers.vfh import _RESIDUE, VectorFieldHistogram
+from fuzzynav.controllers.vfh import (
+    _QUANTUM,
+    VectorFieldHistogram,
+    quantised,
+    side_of_less_mass,
+    signed_sector,
+)
 from fuzzynav.sensors.batch_rays import batch_ray_ranges
 from fuzzynav.sensors.lidar import LIDAR
 
@@ -33,8 +40,6 @@ __all__ = ["BatchVectorFieldHistogram"]
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.intp]
 BoolArray = NDArray[np.bool_]
-
-_TWO_PI = 2.0 * math.pi
 
 
 def _circular(a: FloatArray, b: FloatArray | float, n: int) -> FloatArray:
@@ -65,6 +70,7 @@ class BatchVectorFieldHistogram:
         self.n_sectors = controller.n_sectors
         self._alpha = controller._alpha
         self._psi = controller._psi
+        self._psi_lo, self._psi_hi = controller._psi_lo, controller._psi_hi
         self._b = controller._b
         self._binary = np.zeros((0, self.n_sectors), dtype=bool)
         self._previous = np.zeros(0)
@@ -108,15 +114,14 @@ class BatchVectorFieldHistogram:
         beta = angles[beam]
         d = ranges[row, beam]
         gamma = np.arcsin(np.minimum(r_rs[row] / np.maximum(d, 1e-9), 1.0))
-        magnitude = (2.0 - self._b * d * d) * (spacing / self._alpha)
+        magnitude = quantised((2.0 - self._b * d * d) * (spacing / self._alpha))
         size = 2 * n + 2
         lo = np.ceil((beta - gamma) / self._alpha).astype(np.intp) + n + row * size
         hi = np.floor((beta + gamma) / self._alpha).astype(np.intp) + n + 1 + row * size
         total = rows * size
         step = np.bincount(lo, magnitude, total) - np.bincount(hi, magnitude, total)
         cover = np.cumsum(step.reshape(rows, size), axis=1)[:, : 2 * n]
-        h = cover[:, :n] + cover[:, n:]
-        h[h < _RESIDUE] = 0.0
+        h = (cover[:, :n] + cover[:, n:]) * _QUANTUM
         return np.asarray(h, dtype=np.float64)
 
     def _free(  # noqa: PLR0917  # the scan, the histogram and the odometry
@@ -145,7 +150,7 @@ class BatchVectorFieldHistogram:
         phi_r = np.where(right.any(axis=1), phi_r, -math.pi)
         phi_l = np.where(left, beta, np.inf).min(axis=1)
         phi_l = np.where(left.any(axis=1), phi_l, math.pi)
-        return ~binary & (self._psi >= phi_r[:, None]) & (self._psi <= phi_l[:, None])
+        return ~binary & (self._psi_lo >= phi_r[:, None]) & (self._psi_hi <= phi_l[:, None])
 
     def _candidates(
         self, free: BoolArray, k_t: FloatArray
@@ -172,15 +177,17 @@ class BatchVectorFieldHistogram:
         size = l_i - r_i + 1
         kt = k_t[m_rows[v_row]]
         wide = size > s_max
-        c_r, c_l = k_r + s_max / 2.0, k_l - s_max / 2.0
+        c_r = signed_sector(k_r + s_max / 2.0, n)
+        c_l = signed_sector(k_l - s_max / 2.0, n)
+        width = (c_l - c_r) % n
         values = np.empty((v_row.shape[0], 3))
-        values[:, 0] = np.where(wide, c_r % n, ((k_r + k_l) / 2.0) % n)
-        values[:, 1] = c_l % n
+        values[:, 0] = np.where(wide, c_r, signed_sector((k_r + k_l) / 2.0, n))
+        values[:, 1] = c_l
         values[:, 2] = kt
         ok = np.empty((v_row.shape[0], 3), dtype=bool)
         ok[:, 0] = True
         ok[:, 1] = wide
-        ok[:, 2] = wide & ((kt - c_r) % n <= c_l - c_r)
+        ok[:, 2] = wide & ((kt - c_r) % n <= width) & ((c_l - kt) % n <= width)
         cand_row = np.repeat(m_rows[v_row], 3).reshape(-1, 3)[ok]
         cand_val = values[ok]
         free_rows = np.flatnonzero(all_free)
@@ -200,32 +207,38 @@ class BatchVectorFieldHistogram:
         use = valid & (ranges <= p.window)
         h = self._histogram(angles, ranges, use, spacing, r_rs)
         free = self._free(obs, h, angles, ranges, use, r_rs)
-        k_t = (obs.phi_g / self._alpha) % n
+        k_t = obs.phi_g / self._alpha
         cand_row, c, n_valleys = self._candidates(free, k_t)
         e = obs.episode
         previous = self._previous[e]
         cost = p.mu1 * _circular(c, k_t[cand_row], n) + p.mu2 * _circular(c, 0.0, n)
-        k_prev = ((previous - obs.omega * obs.dt) / self._alpha) % n
+        k_prev = (previous - obs.omega * obs.dt) / self._alpha
         has_prev = ~np.isnan(previous)[cand_row]
         cost = np.where(has_prev, cost + p.mu3 * _circular(c, k_prev[cand_row], n), cost)
-        starts = _row_starts(cand_row)
-        chosen_rows = cand_row[starts]
+        side = side_of_less_mass(h, self._psi)
         best = np.full(rows, math.nan)
+        starts = _row_starts(cand_row)
         if starts.shape[0]:
-            low = np.minimum.reduceat(cost, starts)
-            is_min = np.flatnonzero(cost == np.repeat(low, np.diff(np.r_[starts, cost.shape[0]])))
-            first = is_min[_row_starts(cand_row[is_min])]
-            best[chosen_rows] = c[first]
+            counts = np.diff(np.r_[starts, cost.shape[0]])
+            tied = cost == np.repeat(np.minimum.reduceat(cost, starts), counts)
+            turn = np.where(tied, np.abs(c), np.inf)
+            tied &= np.abs(c) == np.repeat(np.minimum.reduceat(turn, starts), counts)
+            first = np.flatnonzero(tied)
+            first = first[_row_starts(cand_row[first])]
+            best[cand_row[first]] = c[first]
+            preferred = np.flatnonzero(tied & (c * side[cand_row] > 0.0))
+            preferred = preferred[_row_starts(cand_row[preferred])]
+            best[cand_row[preferred]] = c[preferred]
         has = ~np.isnan(best)
         limit = obs.omega_max
-        phi_c = np.where(has, (best * self._alpha + math.pi) % _TWO_PI - math.pi, math.nan)
+        phi_c = np.where(has, best * self._alpha, math.nan)
         self._previous[e] = phi_c
         sector = np.where(has, np.rint(np.where(has, best, 0.0)), 0).astype(np.intp) % n
         h_c = np.where(has, h[np.arange(rows), sector], math.nan)
         with np.errstate(invalid="ignore"):
             v = p.v0 * (1.0 - np.minimum(h_c, p.h_m) / p.h_m) * np.maximum(np.cos(phi_c), 0.0)
             omega = np.minimum(np.maximum(p.k_omega * phi_c, -limit), limit)
-        turn = np.where(obs.phi_g != 0.0, np.copysign(limit, obs.phi_g), limit)
+        turn = np.where(obs.phi_g != 0.0, np.copysign(limit, obs.phi_g), side * limit)
         v = np.where(has, np.minimum(v, obs.v_max), 0.0)
         omega = np.where(has, omega, turn)
         internals = {"phi_c": phi_c, "h_c": h_c, "n_valleys": n_valleys}

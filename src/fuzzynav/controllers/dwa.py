@@ -8,7 +8,9 @@ Robot frame (x ahead, y left), from the observation only. Each control step:
        v     in [max(0, v - a_max dt),             min(v0, v_max, v + a_max dt)]
        omega in [max(-omega_max, omega - alpha_max dt), min(omega_max, omega + alpha_max dt)]
 
-   sampled on an ``n_v x n_omega`` grid (``linspace`` of each interval).
+   sampled on an ``n_v x n_omega`` grid: ``v`` by ``linspace``, ``omega`` as the window's
+   centre plus its half-width times a grid of ``[-1, 1]`` that is odd to the bit
+   (``g_j = -g_{n-1-j}``), so the mirrored window has the mirrored samples exactly.
 2. **Clearance** ``dist(v, omega)``: the path length along the circular arc of curvature
    ``k = omega / v`` (a straight line for ``omega = 0``) until the robot's disc, grown by a
    safety ``margin``, first meets an obstacle, *exact* (arc-circle intersection, no time
@@ -24,8 +26,10 @@ Robot frame (x ahead, y left), from the observation only. Each control step:
 
    (the half-angle law of cosines in the triangle arc centre, obstacle centre, meeting
    point; no meeting when ``|rho - D| > R``). ``dist = min_i min(delta +- gamma) / |k|``.
-   ``|k|`` is floored at ``1e-12``, where the same formulas give the straight line's
-   ``o_x - sqrt(R^2 - o_y^2)`` to rounding. All samples and obstacles at once: ``(S, n)``.
+   ``|k|`` is floored at ``1e-12``, where the same formulas give the straight line to
+   rounding. ``omega = 0`` itself takes the straight line's own formula, the first
+   non-negative of ``o_x -+ sqrt(R^2 - o_y^2)`` (even in ``o_y``: a floored arc would bend
+   to one side). All samples and obstacles at once: ``(S, n)``.
    A standing sample (``v = 0``, the window's lowest row when it reaches 0) is given the
    ``dist`` of the arc it would start on, that of the next row's speed: turning on the spot
    never collides, and scoring it ``dist_max`` would make standing still the best choice
@@ -47,9 +51,18 @@ Robot frame (x ahead, y left), from the observation only. Each control step:
    worlds of seed 0, which the reported table uses. The paper smooths
    ``G`` over the window; with a window one control period wide the grid is already
    smooth, so no smoothing is applied. The command is the admissible sample of largest
-   ``G`` (the first on ties: ``v`` ascending, then ``omega`` ascending). When none is
-   admissible the robot brakes hardest: the lowest ``v`` with the ``omega`` of largest
-   ``dist``.
+   ``G``. When none is admissible the robot brakes hardest: the lowest ``v`` with the
+   ``omega`` of largest ``dist``.
+5. **Ties** (equal ``G``, or equal ``dist`` when braking) are broken so that the mirrored
+   world gives the mirrored choice: the lowest ``v``, then the smallest ``|omega|``, then
+   the turn away from the nearest obstacle (smallest ``d_o - r_o``; the first listed of
+   equals). Only when that obstacle is dead ahead or behind (``phi_o = 0`` or ``-pi``), or
+   there is none, does the right turn (``omega < 0``) win: the one rule that is not
+   mirror-symmetric, reached only in a world symmetric about the robot's heading (an
+   obstacle exactly on the start-goal line). Such ties are common, not rare: at the start
+   the goal is dead ahead, and a sample and its mirror image both get ``dist = dist_max``
+   and the same heading term. The heading error is wrapped as ``|err|`` so that it is the
+   same number for ``+-err``.
 
 Reference:
     D. Fox, W. Burgard and S. Thrun, "The dynamic window approach to collision avoidance",
@@ -72,7 +85,17 @@ from fuzzynav.robot.types import Command
 if TYPE_CHECKING:
     from fuzzynav.controllers.batched_dwa import BatchDynamicWindow
 
-__all__ = ["DWAEvaluation", "DynamicWindow", "DynamicWindowParams"]
+__all__ = [
+    "DWAEvaluation",
+    "DynamicWindow",
+    "DynamicWindowParams",
+    "arc_clearance",
+    "away_side",
+    "line_clearance",
+    "odd_grid",
+    "pick_best",
+    "window_samples",
+]
 
 FloatArray = NDArray[np.float64]
 
@@ -155,6 +178,7 @@ def arc_clearance(  # noqa: PLR0917  # the command and the obstacles, in equatio
     moving = v > 0.0
     with np.errstate(divide="ignore", invalid="ignore"):
         k = np.where(moving, omega / np.where(moving, v, 1.0), 0.0)
+    straight = k == 0.0
     k = np.where(np.abs(k) < _K_FLOOR, np.where(k < 0.0, -_K_FLOOR, _K_FLOOR), k)[:, None]
     ak = np.abs(k)
     rho = 1.0 / ak
@@ -169,7 +193,83 @@ def arc_clearance(  # noqa: PLR0917  # the command and the obstacles, in equatio
     delta = np.arctan2(ak * ox, 1.0 - k * oy)
     near = np.minimum(np.mod(delta - gamma, _TWO_PI), np.mod(delta + gamma, _TWO_PI))
     length = np.where(hit, near * rho, np.inf).min(axis=1)
+    if straight.any():
+        length[straight] = line_clearance(ox, oy, radius).min()
     return np.where(moving, np.minimum(length, cap), cap)
+
+
+def line_clearance(ox: FloatArray, oy: FloatArray, radius: FloatArray) -> FloatArray:
+    """Path length along the heading (``omega = 0``) to each grown circle, ``inf`` if none.
+
+    The first non-negative of ``o_x -+ sqrt(R^2 - o_y^2)`` (from inside a circle, the far
+    crossing, as the arc formulas give): even in ``o_y``, so a mirrored obstacle gives the
+    same number to the bit.
+    """
+    disc = radius * radius - oy * oy
+    root = np.sqrt(np.maximum(disc, 0.0))
+    first, second = ox - root, ox + root
+    length = np.where(first >= 0.0, first, np.where(second >= 0.0, second, np.inf))
+    return np.asarray(np.where(disc >= 0.0, length, np.inf), dtype=np.float64)
+
+
+def odd_grid(n: int) -> FloatArray:
+    """``n`` points from -1 to 1, evenly spaced, with ``g[j] == -g[n - 1 - j]`` exactly."""
+    if n == 1:
+        return np.zeros(1)
+    g = np.linspace(-1.0, 1.0, n)
+    return np.asarray(0.5 * (g - g[::-1]), dtype=np.float64)
+
+
+def window_samples(w_lo: FloatArray, w_hi: FloatArray, grid: FloatArray) -> FloatArray:
+    """The turn-rate samples ``centre + half-width * grid`` of windows ``(rows,)``: ``(rows, G)``.
+
+    Mirror-exact: ``(-w_hi, -w_lo)`` gives the negated samples in reverse order (the centre
+    and half-width are then exactly negated and unchanged). The ends are the window's own.
+    """
+    centre = (0.5 * (w_lo + w_hi))[:, None]
+    half = (0.5 * (w_hi - w_lo))[:, None]
+    omega = np.clip(centre + half * grid, w_lo[:, None], w_hi[:, None])
+    omega = np.where(grid == -1.0, w_lo[:, None], omega)
+    return np.asarray(np.where(grid == 1.0, w_hi[:, None], omega), dtype=np.float64)
+
+
+def away_side(
+    distance: FloatArray, radius: FloatArray, bearing: FloatArray, mask: NDArray[np.bool_]
+) -> FloatArray:
+    """Per row of ``(rows, n)`` obstacle arrays: the sign of a turn away from the nearest
+    obstacle (smallest ``d - r``, the first of equals; ``mask`` marks real ones), ``-1`` for
+    one on the left, ``+1`` on the right, ``0`` for one dead ahead or behind, or none.
+    Mirror-equivariant: negated bearings give the negated sign.
+    """
+    if distance.shape[1] == 0:
+        return np.zeros(distance.shape[0])
+    surface = np.where(mask, distance - radius, np.inf)
+    nearest = surface.argmin(axis=1)
+    phi = np.take_along_axis(bearing, nearest[:, None], axis=1)[:, 0]
+    side = -np.sign(phi)
+    return np.asarray(np.where(mask.any(axis=1) & (np.abs(phi) < math.pi), side, 0.0))
+
+
+def pick_best(
+    score: FloatArray, v: FloatArray, omega: FloatArray, away: FloatArray
+) -> NDArray[np.intp]:
+    """Per row of ``(rows, S)`` arrays: the index of the largest ``score`` (NaN counts as
+    the largest, as in ``argmax``), ties to the lowest ``v``, then the smallest ``|omega|``,
+    then the turn to the side ``away`` (``(rows,)``: ``+1`` left, ``-1`` right, from
+    :func:`away_side`), or for ``away = 0`` to the right, then the first.
+    """
+    key = np.where(np.isnan(score), np.inf, score)
+    tied = key == key.max(axis=1, keepdims=True)
+    low_v = np.where(tied, v, np.inf).min(axis=1, keepdims=True)
+    tied &= v == low_v
+    turn = np.abs(omega)
+    low_turn = np.where(tied, turn, np.inf).min(axis=1, keepdims=True)
+    tied &= turn == low_turn
+    side = np.where(away == 0.0, -1.0, away)[:, None]
+    preferred = tied & (omega * side > 0.0)
+    return np.asarray(
+        np.where(preferred.any(axis=1), preferred.argmax(axis=1), tied.argmax(axis=1))
+    )
 
 
 class DynamicWindow:
@@ -195,11 +295,11 @@ class DynamicWindow:
                     f"controller 'dwa': parameter {key}: expected an integer, got {value!r}"
                 )
         self._n_v, self._n_w = int(self.params.n_v), int(self.params.n_omega)
-        # The grid of fractions in [0, 1] of each window's width, made once.
+        # The grids, made once: fractions in [0, 1] of the speed window's width, and the
+        # odd grid of [-1, 1] across the turn-rate window (mirror-exact samples).
         fv = np.linspace(0.0, 1.0, self._n_v) if self._n_v > 1 else np.ones(1)
-        fw = np.linspace(0.0, 1.0, self._n_w) if self._n_w > 1 else np.full(1, 0.5)
         self._fv = np.repeat(fv, self._n_w)
-        self._fw = np.tile(fw, self._n_v)
+        self._gw = np.tile(odd_grid(self._n_w), self._n_v)
 
     def reset(self) -> None:
         """Nothing to reset (the window comes from the observation)."""
@@ -225,7 +325,7 @@ class DynamicWindow:
         p, o = self.params, observation
         v_lo, v_hi, w_lo, w_hi = self.window(o)
         v = v_lo + (v_hi - v_lo) * self._fv
-        omega = w_lo + (w_hi - w_lo) * self._fw
+        omega = window_samples(np.array([w_lo]), np.array([w_hi]), self._gw)[0]
         bearing, distance = o.obstacle_bearing, o.obstacle_distance
         ox, oy = distance * np.cos(bearing), distance * np.sin(bearing)
         reach = o.obstacle_radius + (o.robot_radius + p.margin)
@@ -242,7 +342,7 @@ class DynamicWindow:
         x, y = s * np.cos(h), s * np.sin(h)
         gx, gy = o.d_g * math.cos(o.phi_g), o.d_g * math.sin(o.phi_g)
         err = np.arctan2(gy - y, gx - x) - omega * t
-        err = np.abs(np.mod(err + math.pi, _TWO_PI) - math.pi)
+        err = np.abs(np.mod(np.abs(err) + math.pi, _TWO_PI) - math.pi)  # the same for +-err
         heading = 1.0 - err / math.pi
         velocity = v / p.v0
         admissible = v * o.dt + v * v / (2.0 * p.a_max) <= dist
@@ -250,7 +350,14 @@ class DynamicWindow:
         score = p.alpha * heading + p.beta * clearance + p.gamma * velocity
         score = np.where(admissible, score, -np.inf)
         # None admissible: brake hardest, towards the most open arc among the slowest.
-        best = int(score.argmax()) if admissible.any() else int(dist[: self._n_w].argmax())
+        away = away_side(
+            distance[None], o.obstacle_radius[None], bearing[None], np.ones((1, len(bearing)), bool)
+        )
+        if admissible.any():
+            best = int(pick_best(score[None], v[None], omega[None], away)[0])
+        else:
+            w = self._n_w
+            best = int(pick_best(dist[None, :w], v[None, :w], omega[None, :w], away)[0])
         return DWAEvaluation(v, omega, dist, clearance, heading, velocity, admissible, score, best)
 
     def command(self, observation: Observation) -> Command:

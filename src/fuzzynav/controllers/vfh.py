@@ -16,7 +16,9 @@ runs with every perception):
 
    The paper sums the cells of a certainty grid; a scan has one reading per beam of
    spacing ``Delta``, so each return is weighted by ``w``, its share of a sector: the
-   thresholds then do not depend on the number of beams.
+   thresholds then do not depend on the number of beams. Each ``w m_j`` is rounded to a
+   multiple of ``2^-40`` (at most ``5e-13`` off), so every sum is exact, whatever the
+   order of its terms: the mirrored scan gives the mirrored histogram to the bit.
 2. **Binary histogram** with hysteresis (eq. 7): ``H^b_k = 1`` if ``H^p_k > tau_high``,
    ``0`` if ``H^p_k < tau_low``, else its previous value.
 3. **Masked histogram** (eq. 8-10): the robot turns on circles of radius ``r = v /
@@ -24,7 +26,10 @@ runs with every perception):
    (left). A return at ``(x_j, y_j)`` blocks the right side when ``x_j^2 + (y_j + r)^2 <
    (r + r_rs)^2`` (the left side likewise); ``phi_r`` is the largest bearing ``< 0`` of a
    right-blocking return (``-pi`` if none), ``phi_l`` the smallest ``> 0`` of a left-blocking
-   one (``pi``). ``H^m_k = 0`` iff ``H^b_k = 0`` and ``phi_r <= psi_k <= phi_l``.
+   one (``pi``). ``H^m_k = 0`` iff ``H^b_k = 0`` and ``phi_r <= psi_k <= phi_l``. Sectors
+   are numbered ``-n/2 <= k < n/2`` (``psi_k = k alpha``, exactly odd in ``k``); the sector
+   straight behind (``k = -n/2``, ``n`` even) lies on both sides: it is free only when
+   neither side is blocked (``phi_r = -pi`` and ``phi_l = pi``).
 4. **Valleys**: runs of free sectors (``H^m = 0``). In a valley of ``s`` sectors from its
    right border ``k_r`` to its left border ``k_l``, the candidate directions are
    (section 3.4) ``k_r + s_max / 2`` and ``k_l - s_max / 2`` and the target sector ``k_t``
@@ -37,6 +42,16 @@ runs with every perception):
    with the paper's weights for a goal-oriented robot ``mu1 = 5, mu2 = 2, mu3 = 2``
    (``mu1 > mu2 + mu3``); ``k_prev`` is the previous direction moved into the current
    frame by the heading change ``omega dt`` (odometry). The cheapest candidate wins.
+6. **Ties** of cost are broken so that the mirrored world gives the mirrored choice: the
+   candidate nearest the heading (smallest ``|c|``), then the one on the side of the
+   smaller histogram mass (the sum of ``H^p`` over the sectors of that side,
+   ``0 < psi_k < pi`` or ``-pi < psi_k < 0``: away from the obstacles). Only when the
+   two masses are equal, as in a world symmetric about the heading (an obstacle exactly on
+   the start-goal line), does the right one (``c < 0``) win: the one rule that is not
+   mirror-symmetric. Such ties are common, not rare: at the start the goal is dead ahead,
+   no previous direction exists, and ``c`` and ``-c`` cost the same whenever both are
+   candidates. All candidates are computed in signed sectors (``-n/2 <= c < n/2``), where
+   ``c -> -c`` is exact.
 
 The command tracks the chosen direction ``phi_c`` (VFH's speed law, section 2 of
 Borenstein & Koren 1991, with a turn slow-down)::
@@ -45,7 +60,8 @@ Borenstein & Koren 1991, with a turn slow-down)::
     v     = v0 (1 - min(H^p_c, h_m) / h_m) max(cos phi_c, 0)
 
 With no candidate (every sector blocked) the robot stops and turns towards the goal at
-``omega_max``. ``internals``: ``phi_c``, ``h_c`` (``H^p`` at ``phi_c``), ``n_valleys``.
+``omega_max`` (with the goal dead ahead: to the side of the smaller mass, else right).
+``internals``: ``phi_c``, ``h_c`` (``H^p`` at ``phi_c``), ``n_valleys``.
 """
 
 from __future__ import annotations
@@ -72,13 +88,19 @@ from fuzzynav.sensors.scan import Scan
 if TYPE_CHECKING:
     from fuzzynav.controllers.batched_vfh import BatchVectorFieldHistogram
 
-__all__ = ["VFHParams", "VectorFieldHistogram", "synthetic_scan"]
+__all__ = [
+    "VFHParams",
+    "VectorFieldHistogram",
+    "sector_bounds",
+    "side_of_less_mass",
+    "signed_sector",
+    "synthetic_scan",
+]
 
 FloatArray = NDArray[np.float64]
 _TWO_PI = 2.0 * math.pi
-#: Below this a histogram value is a rounding residue of the running sum, not a return
-#: (a single return's magnitude is at least Delta / alpha * 1 > 1e-3).
-_RESIDUE = 1e-12
+#: Histogram magnitudes are counted in units of this [-]: integers, so sums are exact.
+_QUANTUM = 2.0**-40
 
 
 @dataclass(frozen=True, slots=True)
@@ -139,6 +161,42 @@ def _circular_distance(a: FloatArray | float, b: float, n: int) -> FloatArray:
     return np.asarray(np.minimum(diff, n - diff), dtype=np.float64)
 
 
+def signed_sector(c: FloatArray | float, n: int) -> FloatArray:
+    """Sector positions (integers or halves, any range) as ``-n/2 <= c < n/2`` (exact)."""
+    half = n / 2.0
+    return np.asarray((np.asarray(c, dtype=np.float64) + half) % n - half, dtype=np.float64)
+
+
+def sector_bounds(n: int) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """``(psi, psi_lo, psi_hi)`` of sectors ``0 .. n-1`` (index ``k`` is signed sector
+    ``k`` or ``k - n``): their directions, exactly odd under ``k -> n - k``; a sector is
+    unmasked when ``phi_r <= psi_lo`` and ``psi_hi <= phi_l`` (the sector behind, ``k =
+    n/2`` for even ``n``, has ``psi_lo = -pi`` and ``psi_hi = pi``: it lies on both sides).
+    """
+    alpha = _TWO_PI / n
+    psi = signed_sector(np.arange(n, dtype=np.float64), n) * alpha
+    behind = np.arange(n) * 2 == n
+    psi_lo = np.where(behind, -math.pi, psi)
+    psi_hi = np.where(behind, math.pi, psi)
+    return np.asarray(np.where(behind, -math.pi, psi)), psi_lo, psi_hi
+
+
+def side_of_less_mass(h: FloatArray, psi: FloatArray) -> FloatArray:
+    """``+1`` (left) or ``-1`` (right): the side of the smaller ``H^p`` mass, per row of
+    ``(rows, n)`` (``-1`` on equal masses, the only case that is not mirror-symmetric).
+    The histogram's values are multiples of ``2^-40``: the masses are exact integers.
+    """
+    units = np.rint(np.asarray(h) / _QUANTUM).astype(np.int64)
+    left = np.where(psi > 0.0, units, 0).sum(axis=-1)
+    right = np.where((psi < 0.0) & (psi > -math.pi), units, 0).sum(axis=-1)
+    return np.asarray(np.where(left < right, 1.0, -1.0))
+
+
+def quantised(magnitude: FloatArray) -> FloatArray:
+    """Magnitudes as integer counts of :data:`_QUANTUM` (floats holding integers)."""
+    return np.asarray(np.rint(magnitude / _QUANTUM), dtype=np.float64)
+
+
 class VectorFieldHistogram:
     """VFH+ (Ulrich & Borenstein 1998) on range readings; see the module docstring.
 
@@ -164,8 +222,7 @@ class VectorFieldHistogram:
         _check_sectors(p.sector)
         self.n_sectors = max(3, round(_TWO_PI / p.sector))
         self._alpha = _TWO_PI / self.n_sectors
-        k = np.arange(self.n_sectors)
-        self._psi = (k * self._alpha + math.pi) % _TWO_PI - math.pi
+        self._psi, self._psi_lo, self._psi_hi = sector_bounds(self.n_sectors)
         self._b = 1.0 / (p.window * p.window)  # a = 2, a - b d_max^2 = 1
         self._binary = np.zeros(self.n_sectors, dtype=bool)
         self._previous: float | None = None
@@ -196,20 +253,20 @@ class VectorFieldHistogram:
         d = scan.ranges[use]
         r_rs = robot_radius + p.safety
         gamma = np.arcsin(np.minimum(r_rs / np.maximum(d, 1e-9), 1.0))
-        magnitude = (2.0 - self._b * d * d) * (scan.spacing / self._alpha)
+        magnitude = quantised((2.0 - self._b * d * d) * (scan.spacing / self._alpha))
         # Return j covers the sectors k with |wrap(k alpha - beta_j)| <= gamma_j, i.e. the
         # integers of [(beta_j - gamma_j)/alpha, (beta_j + gamma_j)/alpha] modulo n (an
         # interval shorter than pi: beta in [-pi, pi), gamma <= pi/2). Add each magnitude
         # over its interval with a difference array on [0, 2n) (shifted by n, so every
         # index is >= 0), then fold the two halves: O(n + returns), not O(n * returns).
+        # The magnitudes are integers below 2^53 (counts of _QUANTUM): every sum is exact.
         n = self.n_sectors
         lo = np.ceil((beta - gamma) / self._alpha).astype(np.intp) + n
         hi = np.floor((beta + gamma) / self._alpha).astype(np.intp) + n + 1
         size = 2 * n + 2
         step = np.bincount(lo, magnitude, size) - np.bincount(hi, magnitude, size)
         cover = np.cumsum(step)[: 2 * n]
-        h = cover[:n] + cover[n:]
-        h[h < _RESIDUE] = 0.0  # rounding residues of the running sum (about 1e-16)
+        h = (cover[:n] + cover[n:]) * _QUANTUM
         return np.asarray(h, dtype=np.float64), beta, d
 
     def update_binary(self, h: FloatArray) -> NDArray[np.bool_]:
@@ -233,11 +290,12 @@ class VectorFieldHistogram:
         left = (x * x + (y - r) ** 2 < reach) & (beta > 0.0)
         phi_r = float(beta[right].max()) if right.any() else -math.pi
         phi_l = float(beta[left].min()) if left.any() else math.pi
-        free = ~binary & (self._psi >= phi_r) & (self._psi <= phi_l)
+        free = ~binary & (self._psi_lo >= phi_r) & (self._psi_hi <= phi_l)
         return np.asarray(~free, dtype=np.float64)
 
     def _candidates(self, masked: FloatArray, k_t: float) -> tuple[list[float], int]:
-        """Candidate directions (in sectors, may be fractional) and the number of valleys."""
+        """Candidate directions (signed sectors, may be halves or ``k_t``) and the number of
+        valleys; ``k_t`` is the signed target sector."""
         n = self.n_sectors
         free = masked == 0.0
         if free.all():
@@ -256,13 +314,14 @@ class VectorFieldHistogram:
             k_r, k_l = float(order[r_i]), float(order[r_i]) + (l_i - r_i)
             size = l_i - r_i + 1
             if size > s_max:
-                c_r, c_l = k_r + s_max / 2.0, k_l - s_max / 2.0
-                out += [c_r % n, c_l % n]
-                rel = (k_t - c_r) % n
-                if rel <= c_l - c_r:
+                c_r = float(signed_sector(k_r + s_max / 2.0, n))
+                c_l = float(signed_sector(k_l - s_max / 2.0, n))
+                out += [c_r, c_l]
+                width = (c_l - c_r) % n
+                if (k_t - c_r) % n <= width and (c_l - k_t) % n <= width:
                     out.append(k_t)
             else:
-                out.append(((k_r + k_l) / 2.0) % n)
+                out.append(float(signed_sector((k_r + k_l) / 2.0, n)))
         return out, len(rights)
 
     def command(self, observation: Observation) -> Command:
@@ -273,23 +332,34 @@ class VectorFieldHistogram:
         h, beta, d = self.histogram(scan, obs.robot_radius)
         masked = self._masked(h, beta, d, obs)
         n = self.n_sectors
-        k_t = (obs.phi_g / self._alpha) % n
+        k_t = obs.phi_g / self._alpha
         candidates, n_valleys = self._candidates(masked, k_t)
         limit = obs.omega_max
         if not candidates:
             self._previous = None
-            omega = math.copysign(limit, obs.phi_g) if obs.phi_g else limit
-            return Command(0.0, omega, {"phi_c": math.nan, "h_c": math.nan, "n_valleys": 0.0})
+            side = math.copysign(1.0, obs.phi_g) if obs.phi_g else self._side(h)
+            return Command(
+                0.0, side * limit, {"phi_c": math.nan, "h_c": math.nan, "n_valleys": 0.0}
+            )
         c = np.asarray(candidates)
         cost = p.mu1 * _circular_distance(c, k_t, n) + p.mu2 * _circular_distance(c, 0.0, n)
         if self._previous is not None:
-            k_prev = ((self._previous - obs.omega * obs.dt) / self._alpha) % n
+            k_prev = (self._previous - obs.omega * obs.dt) / self._alpha
             cost = cost + p.mu3 * _circular_distance(c, k_prev, n)
-        best = float(c[int(cost.argmin())])
-        phi_c = (best * self._alpha + math.pi) % _TWO_PI - math.pi
+        tied = cost == cost.min()
+        tied &= np.abs(c) == np.abs(c[tied]).min()
+        if np.count_nonzero(tied) > 1:
+            preferred = tied & (c * self._side(h) > 0.0)
+            tied = preferred if preferred.any() else tied
+        best = float(c[int(tied.argmax())])
+        phi_c = best * self._alpha
         self._previous = phi_c
         h_c = float(h[round(best) % n])
         v = p.v0 * (1.0 - min(h_c, p.h_m) / p.h_m) * max(math.cos(phi_c), 0.0)
         omega = min(max(p.k_omega * phi_c, -limit), limit)
         internals = {"phi_c": phi_c, "h_c": h_c, "n_valleys": float(n_valleys)}
         return Command(min(v, obs.v_max), omega, internals)
+
+    def _side(self, h: FloatArray) -> float:
+        """The tie-breaking side: ``+1`` left or ``-1`` right (:func:`side_of_less_mass`)."""
+        return float(side_of_less_mass(h, self._psi))
