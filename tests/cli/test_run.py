@@ -348,3 +348,27 @@ def test_inflate_off_on_the_command_line_and_in_a_scenario_file(tmp_path: Path) 
     literal.write_text(text + "\n[perception]\ninflate = 0\n", encoding="utf-8")
     with pytest.raises(Exception, match=r"\[perception\]\.inflate: expected true or false"):
         load_scenario(literal)
+
+
+def test_front_on_the_command_line_and_in_a_scenario_file(tmp_path: Path) -> None:
+    """SPEC 3 v2: ``front`` (all | cone | cos) reaches the controller from ``--set`` and
+    from ``[controller]``, and gives the Python controller's episode."""
+    scenario = load_scenario("paper/e")
+    expected = {f: simulate(scenario, make_controller("fuzzy", front=f)) for f in ("all", "cone")}
+    assert not np.array_equal(expected["all"]["omega"], expected["cone"]["omega"])
+    out = tmp_path / "set"
+    assert main(["run", "paper/e", "--set", "front=cone", "--out", str(out)]) == 0
+    rows = list(csv.DictReader((out / "trajectory.csv").open(encoding="utf-8")))
+    assert [float(r["omega"]) for r in rows] == list(expected["cone"]["omega"])
+    text = Path(scenario.source).read_text(encoding="utf-8")
+    assert '[controller]\nname = "fuzzy"\n' in text
+    cone = tmp_path / "cone.toml"
+    cone.write_text(text.replace('name = "fuzzy"\n', 'name = "fuzzy"\nfront = "cone"\n'), "utf-8")
+    assert load_scenario(cone).controller.params["front"] == "cone"
+    out = tmp_path / "file"
+    assert main(["run", str(cone), "--out", str(out)]) == 0
+    rows = list(csv.DictReader((out / "trajectory.csv").open(encoding="utf-8")))
+    assert [float(r["omega"]) for r in rows] == list(expected["cone"]["omega"])
+    bad = tmp_path / "bad.toml"
+    bad.write_text(text.replace('name = "fuzzy"\n', 'name = "fuzzy"\nfront = "side"\n'), "utf-8")
+    assert main(["run", str(bad), "--out", str(tmp_path / "bad")]) == 2
