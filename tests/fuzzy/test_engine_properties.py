@@ -109,12 +109,10 @@ def test_go_to_target_mirrored_bearing_gives_mirrored_turn(d: float, phi: float)
 
 
 @settings(max_examples=300, deadline=None)
-@given(
-    st.floats(0.0, math.pi / 2),
-    st.floats(0.1, math.pi).filter(lambda x: x > 0.1),
-)
+@given(st.floats(0.0, math.pi / 2), st.floats(0.0, math.pi))
 def test_avoid_obstacle_mirrored_bearing_gives_mirrored_turn(theta: float, phi: float) -> None:
-    # Away from the tie-break |phi_o| <= 0.1, where Right and Left overlap asymmetrically.
+    # SPEC 4 v2: Right(phi) = Left(-phi) over the whole range, also near phi_o = 0 (version
+    # 1's sets overlapped on [-0.1, 0], and this test had to leave that strip out).
     engine = avoid_obstacle()
     left = engine.evaluate_scalar({"theta_o": theta, "phi_o": phi})["omega_o"]
     right = engine.evaluate_scalar({"theta_o": theta, "phi_o": -phi})["omega_o"]
