@@ -148,6 +148,8 @@ def _figure_task(kind: str, payload: Any, path: Path) -> Path:
             scenario = load_scenario(spec.scenario_name)
             cells.append((unpack(packed), scenario, panel_title(spec, scenario)))
         pf.save_grid(cells, len(SCENES), path, dpi=DPI)
+    elif kind == "family":
+        pf.save_family_figure(payload, path, dpi=DPI)
     elif kind in ("membership", "surface"):
         from fuzzynav.fuzzy.systems import load_system  # noqa: PLC0415
 
@@ -293,6 +295,7 @@ def reproduce(
     done: dict[RunSpec, Run] = {}
     files: list[Path] = []
     measures: dict[Any, Any] = {}
+    decided: list[tuple[ClaimResult, ...]] = []
     executor: cf.Executor = (
         _InlineExecutor()
         if jobs == 1
@@ -300,7 +303,9 @@ def reproduce(
     )
     with executor:
         try:
-            sim_end = _schedule(executor, specs, plan, out, done, files, measures, say=say) - t0
+            sim_end = (
+                _schedule(executor, specs, plan, out, done, files, measures, decided, say=say) - t0
+            )
         except BaseException:
             # Running tasks (a family task takes a minute) are not waited for: Ctrl-C ends
             # the run now. The pool's processes are private API, hence getattr; taken
@@ -314,14 +319,7 @@ def reproduce(
             raise
     fig_end = time.perf_counter()
     runs = tuple(done[s] for s in specs)
-    claims: tuple[ClaimResult, ...] = evaluate_claims(measures) if family else ()
-    if claims:
-        from fuzzynav.viz.paper_figures import save_family_figure  # noqa: PLC0415
-
-        path = out / "robustness.png"
-        save_family_figure(claims, path, dpi=DPI)
-        files.append(path)
-        say(f"[fig] {path.name}")
+    claims: tuple[ClaimResult, ...] = decided[0] if decided else ()
     timings = {
         "simulations": sim_end,
         "figures": fig_end - t0,
@@ -340,6 +338,7 @@ def _schedule(  # noqa: PLR0917 - the scheduler's whole state, passed once
     done: dict[RunSpec, Run],
     files: list[Path],
     measures: dict[Any, Any],
+    decided: list[tuple[ClaimResult, ...]],
     *,
     say: Progress,
 ) -> float:
@@ -347,13 +346,16 @@ def _schedule(  # noqa: PLR0917 - the scheduler's whole state, passed once
 
     The nominal episodes are submitted first, then the figures that need none, then the
     family's tasks; each episode's panel (and the animation, the speed figure and the grid
-    once their episodes are all done) is submitted as soon as it can be drawn. Returns the
-    ``perf_counter`` time at which the last simulation finished.
+    once their episodes are all done) is submitted as soon as it can be drawn. When the
+    last family task is in, the claims are decided here (appended to ``decided``) and the
+    robustness figure goes to the pool, beside the panels still being drawn (not after
+    them, in this process). Returns the ``perf_counter`` time at which the last simulation
+    finished.
     """
     from fuzzynav.experiments.claims import family_task  # noqa: PLC0415
 
     submitted: set[str] = set()
-    n_figures = len(_static_figures(out)) + len(specs) + 3
+    n_figures = len(_static_figures(out)) + len(specs) + 3 + (1 if plan else 0)
     sim_end = time.perf_counter()
     pending: dict[cf.Future[Any], str] = {}
     for spec in specs:
@@ -381,6 +383,10 @@ def _schedule(  # noqa: PLR0917 - the scheduler's whole state, passed once
                 config, _, _, _, dt = results[0][0]
                 say(f"[family {n_family:2d}/{len(plan)}] {config} dt={dt:g}: "
                     f"{len(results)} episodes")  # fmt: skip
+                if n_family == len(plan):
+                    decided.append(evaluate_claims(measures))
+                    path = out / "robustness.png"
+                    pending[executor.submit(_figure_task, "family", decided[0], path)] = "fig"
             else:
                 files.append(future.result())
                 say(f"[fig {len(files):2d}/{n_figures}] {files[-1].name}")
