@@ -58,11 +58,11 @@ Robot frame (x ahead, y left), from the observation only. Each control step:
    the turn away from the nearest obstacle (smallest ``d_o - r_o``; the first listed of
    equals). Only when that obstacle is dead ahead or behind (``phi_o = 0`` or ``-pi``), or
    there is none, does the right turn (``omega < 0``) win: the one rule that is not
-   mirror-symmetric, reached only in a world symmetric about the robot's heading (an
-   obstacle exactly on the start-goal line). Such ties are common, not rare: at the start
-   the goal is dead ahead, and a sample and its mirror image both get ``dist = dist_max``
-   and the same heading term. The heading error is wrapped as ``|err|`` so that it is the
-   same number for ``+-err``.
+   mirror-symmetric, reached only when the nearest obstacle lies exactly on the heading
+   line (as in a world symmetric about it: an obstacle on the start-goal line). Such ties
+   are common, not rare: at the start the goal is dead ahead, and a sample and its mirror
+   image both get ``dist = dist_max`` and the same heading term. The heading error is
+   wrapped as ``|err|`` so that it is the same number for ``+-err``.
 
 Reference:
     D. Fox, W. Burgard and S. Thrun, "The dynamic window approach to collision avoidance",
