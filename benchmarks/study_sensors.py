@@ -75,7 +75,11 @@ def run_study(
     With ``scheduler`` (``local:N`` or ``tcp://HOST:PORT``) the tasks run on Dask and their
     rows are written here (:func:`fuzzynav.distributed.run_tasks`), else in a local pool.
     """
-    chunk = max(1, -(-worlds // (4 * jobs)))
+    # Few large chunks: a batch steps until its longest episode ends, so every step's fixed
+    # cost is paid once per chunk; 15 (condition, controller) tasks per chunk already keep
+    # the workers busy (at least two tasks per worker).
+    per_condition = max(1, -(-2 * jobs // (len(conditions()) * len(CONTROLLERS))))
+    chunk = max(1, -(-worlds // per_condition))
     configs = {}
     for noise, dropout in conditions():
         config = BenchConfig(

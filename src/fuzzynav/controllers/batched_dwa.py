@@ -33,6 +33,10 @@ IntArray = NDArray[np.intp]
 _TWO_PI = 2.0 * math.pi
 #: Pairs with ``d_o - R <= dist_max + _CULL_MARGIN`` are kept [m] (rounding headroom).
 _CULL_MARGIN = 1e-6
+#: The pre-test's curvature interval is widened by this, relative and absolute [1/m].
+_INTERVAL_SLACK = 1e-7
+#: Pairs with ``|c|^2 - R^2 <= _NEAR_SURFACE |c|^2`` keep every sample (at the surface).
+_NEAR_SURFACE = 1e-9
 
 
 def batch_arc_clearance(  # noqa: PLR0917  # the arcs, the pairs and the cap
@@ -63,17 +67,23 @@ def batch_arc_clearance(  # noqa: PLR0917  # the arcs, the pairs and the cap
         k_all = np.where(moving, omega / np.where(moving, v, 1.0), 0.0)
     k_all = np.where(np.abs(k_all) < _K_FLOOR, np.where(k_all < 0.0, -_K_FLOOR, _K_FLOOR), k_all)
     s_count = v.shape[1]
+    # The exact pre-test by inversion: the circle of curvature k through the robot (tangent
+    # to its heading) maps under p -> p / |p|^2 to the line y = k / 2, and the grown circle
+    # (centre c, radius R, h = |c|^2 - R^2 > 0) to the disc of centre c / h, radius R / h;
+    # so they meet iff k lies in [2 (c_y - R) / h, 2 (c_y + R) / h]. Only those samples
+    # (the interval widened for rounding; every sample when the robot is at or inside the
+    # surface) get the exact formulas below, elementwise as the single controller
+    # computes them: the others cannot meet this obstacle (their length is inf).
+    oo = ox * ox + oy * oy
+    h = oo - radius * radius
+    with np.errstate(divide="ignore", invalid="ignore"):
+        k_lo, k_hi = 2.0 * (oy - radius) / h, 2.0 * (oy + radius) / h
+    slack = _INTERVAL_SLACK * (np.abs(k_lo) + np.abs(k_hi)) + _INTERVAL_SLACK
+    every = ~(h > _NEAR_SURFACE * oo)
+    k_lo = np.where(every, -np.inf, k_lo - slack)
+    k_hi = np.where(every, np.inf, k_hi + slack)
     k = k_all[pair_row]  # (P, S)
-    oxp, oyp, rp = ox[:, None], oy[:, None], radius[:, None]
-    # A cheap, conservative pre-test of |rho - D| <= R on the squared distance (no hypot):
-    # only the candidates get the exact formulas below, elementwise as the single
-    # controller computes them (the margin covers the pre-test's cancellation).
-    inv_k = 1.0 / k
-    rho = np.abs(inv_k)
-    dy = oyp - inv_k
-    approx = np.sqrt(oxp * oxp + dy * dy) - rho
-    margin = rp + 1e-9 * (rho + np.abs(approx)) + 1e-9
-    cand = np.flatnonzero(np.abs(approx) <= margin)
+    cand = np.flatnonzero((k >= k_lo[:, None]) & (k <= k_hi[:, None]))
     p_i, s_i = np.divmod(cand, s_count)
     kc = k.ravel()[cand]
     oxc, oyc, rc = ox[p_i], oy[p_i], radius[p_i]
@@ -139,10 +149,18 @@ class BatchDynamicWindow:
             v_arc, omega, pair_row, ox, oy, reach[pair_row, pair_col], p.dist_max
         )
         t = p.heading_time
-        h = 0.5 * omega * t
-        sinc = np.sinc(h / math.pi)
-        s = v * t * sinc
-        x, y = s * np.cos(h), s * np.sin(h)
+        # The pose after heading_time: the trigonometry depends on omega only, so it is
+        # computed on the n_omega distinct turn rates of each row and broadcast over the
+        # n_v speeds (the same elementwise values as on the full grid).
+        rows, n_v, n_w = o.rows, self._n_v, self._n_w
+        w1 = omega[:, :n_w]
+        h1 = 0.5 * w1 * t
+        with np.errstate(divide="ignore", invalid="ignore"):
+            sinc1 = np.where(h1 == 0.0, 1.0, np.sin(h1) / h1)
+        cos1, sin1 = np.cos(h1), np.sin(h1)
+        s = (v * t).reshape(rows, n_v, n_w) * sinc1[:, None, :]
+        x = (s * cos1[:, None, :]).reshape(rows, n_v * n_w)
+        y = (s * sin1[:, None, :]).reshape(rows, n_v * n_w)
         gx = (o.d_g * np.cos(o.phi_g))[:, None]
         gy = (o.d_g * np.sin(o.phi_g))[:, None]
         err = np.arctan2(gy - y, gx - x) - omega * t
