@@ -212,14 +212,16 @@ class BatchSensorPerception:
             zf = np.empty((rows, beams))
             u_drop = np.empty((rows, beams))
             u_nan = np.empty((rows, beams))
+        rngs = self.rngs
+        # Drawn straight into the rows (``out=``): the same numbers as ``size=beams``.
         for j, e in enumerate(episode.tolist()):
-            rng = self.rngs[e]
-            z[j] = rng.standard_normal(beams)
-            u[j] = rng.random(beams)
+            rng = rngs[e]
+            rng.standard_normal(out=z[j])
+            rng.random(out=u[j])
             if active:
-                zf[j] = rng.standard_normal(beams)
-                u_drop[j] = rng.random(beams)
-                u_nan[j] = rng.random(beams)
+                rng.standard_normal(out=zf[j])
+                rng.random(out=u_drop[j])
+                rng.random(out=u_nan[j])
         hit = true < s.range_max
         safe = np.where(hit, true, s.range_max)
         noisy = safe + (s.sigma_abs + s.sigma_rel * safe) * z
