@@ -18,12 +18,10 @@ Writes ``benchmarks/results/sensors.md`` (the table, the command, the wall time)
 ``benchmarks/results/sensors.png`` (success against noise and against drop-out, one line
 per controller, Wilson error bars).
 
-Cost: a sensor episode is simulated on its own (about 0.25 ms per control step for the
-lidar scan, its segmentation and the controller, against 0.01-0.03 ms on the batched
-oracle path), about 0.5 CPU-seconds per episode. The issue asks for 500 worlds: the 5 conditions x 3
-controllers x 500 worlds (7,500 episodes) took 31 minutes on 2 cores (the README's table,
-``--worlds 500``); the default ``--worlds`` is cut to what fits in 8 minutes there
-(``DEFAULT_WORLDS``).
+Cost: sensor episodes are batched (``simulate_batch`` with each world's own generator, the
+same trajectories as alone); the 5 conditions x 3 controllers x 500 worlds (7,500
+episodes) took 31 minutes on 2 cores when every episode was simulated on its own (SPEC
+version 1); the default ``--worlds`` (``DEFAULT_WORLDS``) is kept small for a quick look.
 """
 
 from __future__ import annotations
@@ -177,10 +175,7 @@ def markdown(table: dict[tuple[float, float, str], tuple[int, int]], worlds: int
     if worlds < 500:
         lines += [
             "",
-            f"Reduced from the issue's 500 worlds to {worlds} so that the study runs in "
-            "under 8 minutes on 2 idle cores (every sensor episode is simulated on its own, "
-            "about 0.5 CPU-s); `--worlds 500` runs the full study (about 31 min on 2 "
-            "idle cores).",
+            f"Reduced from the issue's 500 worlds to {worlds}; `--worlds 500` runs the full study.",
         ]
     return "\n".join(lines) + "\n"
 
