@@ -24,11 +24,18 @@ import numpy as np
 from numpy.typing import NDArray
 
 from fuzzynav.controllers.base import Observation
+from fuzzynav.geometry import Shapes
 from fuzzynav.robot.kinematics import wrap_angle
 from fuzzynav.robot.types import Pose
 from fuzzynav.scenarios.model import Scenario
+from fuzzynav.sensors.lidar import LIDAR
+from fuzzynav.sensors.scan import Scan
 
 __all__ = ["OraclePerception", "observe"]
+
+# The noiseless lidar whose scan oracle perception attaches in worlds with walls, polygons
+# or a map (so that vfh, which reads ranges, sees them as a perfect lidar would).
+_EXACT_LIDAR = LIDAR.noiseless
 
 FloatArray = NDArray[np.float64]
 
@@ -53,6 +60,9 @@ class OraclePerception:
         robot_radius, v_max, omega_max, dt: copied into every observation.
         inflate: whether ``r_eff,i = r_i + robot_radius`` (else ``r_i``).
         circles: ``(x, y, r_eff)`` per obstacle as plain floats, for the scalar path.
+        shapes: the scenario's walls, polygons and map, seen after the circles (each wall,
+            polygon and map component as one obstacle, :meth:`fuzzynav.geometry.Shapes.
+            perceive`, radius 0), or ``None``.
     """
 
     goal_x: float
@@ -67,6 +77,7 @@ class OraclePerception:
     dt: float
     inflate: bool
     circles: tuple[tuple[float, float, float], ...]
+    shapes: Shapes | None = None
 
     @classmethod
     def from_scenario(cls, scenario: Scenario, *, inflate: bool = True) -> OraclePerception:
@@ -92,6 +103,7 @@ class OraclePerception:
             dt=float(scenario.dt),
             inflate=inflate,
             circles=tuple(zip(ox.tolist(), oy.tolist(), r_eff.tolist(), strict=True)),
+            shapes=Shapes.from_scenario(scenario),
         )
 
     def observe_xyt(  # noqa: PLR0917  # positional floats: the simulator's hot path
@@ -109,6 +121,13 @@ class OraclePerception:
             bearing, distance, width, threat = self._obstacles_scalar(x, y, theta)
         else:
             bearing, distance, width, threat = self._obstacles_vector(x, y, theta)
+        radius = self.obstacle_radius
+        scan = None
+        if self.shapes is not None:
+            bearing, distance, width, radius, threat = self._with_shapes(
+                x, y, theta, bearing, distance, width
+            )
+            scan = self._exact_scan(x, y, theta)
         return Observation(
             t=t,
             dt=self.dt,
@@ -118,13 +137,26 @@ class OraclePerception:
             omega=omega,
             obstacle_bearing=bearing,
             obstacle_distance=distance,
-            obstacle_radius=self.obstacle_radius,
+            obstacle_radius=radius,
             obstacle_width=width,
             threat=threat,
             robot_radius=self.robot_radius,
             v_max=self.v_max,
             omega_max=self.omega_max,
+            scan=scan,
         )
+
+    def _exact_scan(self, x: float, y: float, theta: float) -> Scan:
+        """A noiseless lidar scan of circles and shapes (what ``vfh`` reads in such worlds)."""
+        assert self.shapes is not None
+        lidar = _EXACT_LIDAR
+        true = np.minimum(
+            lidar.true_ranges(x, y, theta, self.obstacle_x, self.obstacle_y, self.obstacle_radius),
+            lidar.shape_ranges(x, y, theta, self.shapes),
+        )
+        valid = true < lidar.range_max
+        ranges = np.where(valid, np.clip(true, lidar.range_min, lidar.range_max), lidar.range_max)
+        return lidar.make_scan(ranges, valid)
 
     def _obstacles_scalar(
         self, x: float, y: float, theta: float
@@ -183,6 +215,33 @@ class OraclePerception:
         for arr in (distance, bearing, width):
             arr.setflags(write=False)
         return bearing, distance, width, threat
+
+    def _with_shapes(  # noqa: PLR0917
+        self,
+        x: float,
+        y: float,
+        theta: float,
+        bearing: FloatArray,
+        distance: FloatArray,
+        width: FloatArray,
+    ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, int]:
+        """The circles' arrays followed by the walls', polygons' and map's (radius 0)."""
+        assert self.shapes is not None
+        inflation = self.robot_radius if self.inflate else 0.0
+        sb, sd, sw = self.shapes.perceive(x, y, theta, inflation)
+        bearing = np.concatenate((bearing, sb))
+        distance = np.concatenate((distance, sd))
+        width = np.concatenate((width, sw))
+        radius = np.concatenate((self.obstacle_radius, np.zeros(sb.shape[0])))
+        threat = -1
+        if width.shape[0]:
+            score = np.copysign(width, _HALF_PI - np.abs(bearing))
+            k = int(score.argmax())
+            if score.item(k) >= 0.0:
+                threat = k
+        for arr in (bearing, distance, width, radius):
+            arr.setflags(write=False)
+        return bearing, distance, width, radius, threat
 
     def __call__(
         self, pose: Pose, *, t: float = 0.0, v: float = 0.0, omega: float = 0.0

@@ -17,6 +17,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from fuzzynav.errors import InputValueError
+from fuzzynav.geometry import Shapes
 from fuzzynav.scenarios.model import Circle, Scenario
 
 __all__ = ["World"]
@@ -57,12 +58,15 @@ class World:
     Attributes:
         circle_x, circle_y: circle centres [m], shape ``(n,)``.
         circle_radius: radii [m], shape ``(n,)``, each ``> 0``.
+        shapes: walls, polygons and a map (:class:`fuzzynav.geometry.Shapes`), or ``None``;
+            their signed distances follow the circles' (walls, polygons, map).
     """
 
     circle_x: FloatArray
     circle_y: FloatArray
     circle_radius: FloatArray
     _circles: tuple[tuple[float, float, float], ...] = field(init=False, repr=False)
+    shapes: Shapes | None = None
 
     def __post_init__(self) -> None:
         # The same circles as plain floats, for the scalar fast path.
@@ -94,12 +98,17 @@ class World:
     @classmethod
     def from_scenario(cls, scenario: Scenario) -> World:
         """The world of a scenario (its obstacles)."""
-        return cls.from_circles(scenario.obstacles)
+        world = cls.from_circles(scenario.obstacles)
+        shapes = Shapes.from_scenario(scenario)
+        if shapes is None:
+            return world
+        return cls(world.circle_x, world.circle_y, world.circle_radius, shapes)
 
     @property
     def n_obstacles(self) -> int:
         """Number of obstacles of all kinds."""
-        return int(self.circle_x.shape[0])
+        extra = self.shapes.n_entries if self.shapes is not None else 0
+        return int(self.circle_x.shape[0]) + extra
 
     def signed_distance(self, x: ArrayLike, y: ArrayLike) -> FloatArray:
         """Signed distance from points to every obstacle's surface [m] (negative inside).
@@ -112,7 +121,10 @@ class World:
         """
         px = np.asarray(x, dtype=np.float64)
         py = np.asarray(y, dtype=np.float64)
-        return _circle_signed_distance(px, py, self.circle_x, self.circle_y, self.circle_radius)
+        d = _circle_signed_distance(px, py, self.circle_x, self.circle_y, self.circle_radius)
+        if self.shapes is not None:
+            d = np.concatenate((d, self.shapes.signed_distance(px, py)), axis=-1)
+        return d
 
     def clearance(self, x: ArrayLike, y: ArrayLike, robot_radius: float) -> FloatArray:
         """Gap between the robot's disc and the nearest obstacle surface [m].
@@ -138,6 +150,12 @@ class World:
         Returns:
             ``min_i signed_distance_i - robot_radius`` [m]; ``inf`` without obstacles.
         """
+        if self.shapes is not None:
+            gap = self._circle_point_clearance(x, y, robot_radius)
+            return min(gap, self.shapes.min_signed_distance(x, y) - robot_radius)
+        return self._circle_point_clearance(x, y, robot_radius)
+
+    def _circle_point_clearance(self, x: float, y: float, robot_radius: float) -> float:
         n = self.circle_x.shape[0]
         if n == 0:
             return math.inf

@@ -87,7 +87,12 @@ def error_of(path: Path | str) -> str:
 
 def test_list_scenarios_gives_the_six_paper_scenes() -> None:
     # and claim 5's pair of SPEC 7 version 2
-    assert list_scenarios() == ("claims/far", "claims/near", *(f"paper/{p}" for p in "abcdef"))
+    assert list_scenarios() == (
+        "claims/far",
+        "claims/near",
+        *(f"paper/{p}" for p in "abcdef"),
+        "worlds/room",
+    )
 
 
 @pytest.mark.parametrize("panel", sorted(PAPER))

@@ -35,6 +35,7 @@ from fuzzynav.scenarios.schema import (
     check_table,
     describe,
 )
+from fuzzynav.scenarios.shapes import check_clear, parse_shapes
 
 __all__ = ["list_scenarios", "load_scenario", "parse_scenario"]
 
@@ -55,6 +56,9 @@ TOP = Table(
         Key("controller", "section"),
         Key("meta", "section"),
         Key("perception", "section"),
+        Key("walls", "section"),
+        Key("polygons", "section"),
+        Key("map", "section"),
     )
 )
 ROBOT = Table(
@@ -92,6 +96,7 @@ META = Table(
     )
 )
 _SECTIONS = ("robot", "start", "goal", "obstacles", "controller", "meta", "perception")
+# Issue 15's sections (fuzzynav.scenarios.shapes): "walls", "polygons", "map".
 _REQUIRED_SECTIONS = ("start", "goal")
 
 _PACKAGE = "fuzzynav.scenarios"
@@ -325,6 +330,9 @@ def parse_scenario(text: str, *, source: str = "<string>", default_name: str = "
     circles = tuple(obstacles)
     _clear(source, "[start]", (start.x, start.y), circles, robot.radius)
     _clear(source, "[goal]", (goal.x, goal.y), circles, robot.radius)
+    walls, polygons, grid_map = parse_shapes(source, doc)
+    for section, point in (("[start]", (start.x, start.y)), ("[goal]", (goal.x, goal.y))):
+        check_clear(source, section, point, walls, polygons, grid_map, robot.radius)
     controller = _controller(source, doc.get("controller", {}))
     meta = check_table(source, "[meta]", doc.get("meta", {}), META)
     inflate = _perception(source, doc.get("perception", {}))
@@ -350,6 +358,9 @@ def parse_scenario(text: str, *, source: str = "<string>", default_name: str = "
         description=str(top.get("description", "")),
         meta=meta,
         inflate=inflate,
+        walls=walls,
+        polygons=polygons,
+        grid_map=grid_map,
     )
 
 

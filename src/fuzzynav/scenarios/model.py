@@ -11,7 +11,16 @@ from dataclasses import dataclass, field
 
 from fuzzynav.robot.types import Limits, Pose
 
-__all__ = ["Circle", "ControllerSpec", "Goal", "RobotSpec", "Scenario"]
+__all__ = [
+    "Circle",
+    "ControllerSpec",
+    "Goal",
+    "GridMap",
+    "Polygon",
+    "RobotSpec",
+    "Scenario",
+    "Wall",
+]
 
 
 @dataclass(frozen=True, slots=True)
@@ -21,6 +30,76 @@ class Circle:
     x: float
     y: float
     radius: float
+
+
+@dataclass(frozen=True, slots=True)
+class Wall:
+    """A wall: the segment from ``(x0, y0)`` to ``(x1, y1)`` [m] and a ``thickness`` [m] >= 0.
+
+    The wall is the set of points within ``thickness / 2`` of its segment (a stadium: its
+    ends are rounded), so its signed distance is exact: ``dist(p, segment) - thickness / 2``.
+    """
+
+    x0: float
+    y0: float
+    x1: float
+    y1: float
+    thickness: float = 0.0
+
+
+@dataclass(frozen=True, slots=True)
+class Polygon:
+    """A closed polygon (convex or not, not self-intersecting): ``points`` ``(x, y)`` [m]."""
+
+    points: tuple[tuple[float, float], ...]
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class GridMap:
+    """An occupancy grid: ``occupied[j, i]`` covers the square ``[x0 + i res, x0 + (i + 1)
+    res] x [y0 + j res, y0 + (j + 1) res]`` (row 0 at the bottom; see :mod:`fuzzynav.maps`).
+
+    Attributes:
+        occupied: booleans, shape ``(rows, columns)``, read-only.
+        resolution: cell side [m] > 0.
+        origin_x, origin_y: lower-left corner of cell ``(0, 0)`` [m].
+        image: the file it was read from (a PNG/PGM image or a ROS YAML), as resolved.
+        threshold: the darkness above which a pixel is occupied.
+        negate: white means occupied (darkness read as ``v``).
+    """
+
+    occupied: object  # numpy bool array (kept untyped so the model needs no numpy)
+    resolution: float
+    origin_x: float
+    origin_y: float
+    image: str = ""
+    threshold: float = 0.5
+    negate: bool = False
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, GridMap):
+            return NotImplemented
+        mine, theirs = self.occupied, other.occupied
+        same_cells = getattr(mine, "shape", None) == getattr(theirs, "shape", None) and bool(
+            (mine == theirs).all()  # type: ignore[attr-defined]
+        )
+        return same_cells and (
+            self.resolution,
+            self.origin_x,
+            self.origin_y,
+            self.image,
+            self.threshold,
+            self.negate,
+        ) == (
+            other.resolution,
+            other.origin_x,
+            other.origin_y,
+            other.image,
+            other.threshold,
+            other.negate,
+        )
+
+    __hash__ = None  # type: ignore[assignment]
 
 
 @dataclass(frozen=True, slots=True)
@@ -77,6 +156,8 @@ class Scenario:
             world's seed, difficulty and shortest path; see ``docs/scenarios.md``).
         inflate: perception's ``r_eff = r_o + r_robot`` (``True``, SPEC 3's default) or the
             paper's literal ``r_eff = r_o`` (``False``; ``[perception] inflate = false``).
+        walls, polygons: ``[[walls]]`` and ``[[polygons]]`` (issue 15; ``docs/worlds.md``).
+        grid_map: ``[map]``, an occupancy grid from an image, or ``None``.
     """
 
     name: str
@@ -94,3 +175,6 @@ class Scenario:
     description: str = ""
     meta: Mapping[str, float | str] = field(default_factory=dict)
     inflate: bool = True
+    walls: tuple[Wall, ...] = ()
+    polygons: tuple[Polygon, ...] = ()
+    grid_map: GridMap | None = None

@@ -14,7 +14,7 @@ import os
 from collections.abc import Mapping
 from pathlib import Path
 
-from fuzzynav.scenarios.model import Scenario
+from fuzzynav.scenarios.model import GridMap, Scenario
 from fuzzynav.scenarios.schema import ScenarioError
 
 __all__ = ["scenario_to_toml", "write_scenario"]
@@ -49,6 +49,23 @@ def _key(where: str, key: str) -> str:
 def _table(lines: list[str], header: str, items: Mapping[str, object]) -> None:
     lines += ["", header]
     lines += [f"{_key(header, k)} = {_value(f'{header}.{k}', v)}" for k, v in items.items()]
+
+
+def _pair(where: str, x: float, y: float) -> str:
+    return f"[{_value(where, float(x))}, {_value(where, float(y))}]"
+
+
+def _map_lines(grid: GridMap) -> list[str]:
+    """``[map]``: the image (or ROS YAML) by its resolved path, so it reads back anywhere."""
+    if grid.image.endswith((".yaml", ".yml")):
+        return ["", "[map]", f"yaml = {_value('[map].yaml', grid.image)}"]
+    lines = ["", "[map]", f"image = {_value('[map].image', grid.image)}"]
+    lines.append(f"resolution = {_value('[map].resolution', float(grid.resolution))}")
+    lines.append(f"origin = {_pair('[map].origin', grid.origin_x, grid.origin_y)}")
+    lines.append(f"threshold = {_value('[map].threshold', float(grid.threshold))}")
+    if grid.negate:
+        lines.append("negate = true")
+    return lines
 
 
 def scenario_to_toml(scenario: Scenario) -> str:
@@ -98,6 +115,16 @@ def scenario_to_toml(scenario: Scenario) -> str:
             "[[obstacles]]",
             {"x": float(c.x), "y": float(c.y), "radius": float(c.radius)},
         )
+    for w in s.walls:
+        lines += ["", "[[walls]]", f"start = {_pair('[[walls]]', w.x0, w.y0)}"]
+        lines.append(f"end = {_pair('[[walls]]', w.x1, w.y1)}")
+        if w.thickness:
+            lines.append(f"thickness = {_value('[[walls]].thickness', float(w.thickness))}")
+    for poly in s.polygons:
+        points = ", ".join(_pair("[[polygons]]", px, py) for px, py in poly.points)
+        lines += ["", "[[polygons]]", f"points = [{points}]"]
+    if s.grid_map is not None:
+        lines += _map_lines(s.grid_map)
     _table(lines, "[controller]", {"name": s.controller.name, **s.controller.params})
     if s.meta:
         _table(lines, "[meta]", dict(s.meta))

@@ -31,6 +31,7 @@ from numpy.typing import NDArray
 
 from fuzzynav.controllers.base import Observation
 from fuzzynav.errors import UnknownNameError, did_you_mean
+from fuzzynav.geometry import Shapes
 from fuzzynav.perception import OraclePerception
 from fuzzynav.robot.kinematics import wrap_angle
 from fuzzynav.scenarios.model import Scenario
@@ -160,6 +161,7 @@ class ScanPerceiver:
         self._cx = np.array([c.x for c in obs], dtype=np.float64)
         self._cy = np.array([c.y for c in obs], dtype=np.float64)
         self._cr = np.array([c.radius for c in obs], dtype=np.float64)
+        self._shapes = Shapes.from_scenario(scenario)
         self._goal = (float(scenario.goal.x), float(scenario.goal.y))
         self._robot_radius = float(scenario.robot.radius)
         self._inflation = self._robot_radius if inflate else 0.0
@@ -172,6 +174,8 @@ class ScanPerceiver:
         """Scan at ``(x, y, theta)``, inject faults, accept, segment, observe."""
         sensor = self.sensor
         true = sensor.true_ranges(x, y, theta, self._cx, self._cy, self._cr)
+        if self._shapes is not None:
+            true = np.minimum(true, sensor.shape_ranges(x, y, theta, self._shapes))
         readings, _ = sensor.read(true, self._rng)
         raw = self._inject(readings, self._rng)
         ranges, valid = accept_readings(raw, sensor.range_min, sensor.range_max)
@@ -266,4 +270,14 @@ def scans_at(
     cy = np.array([c.y for c in scenario.obstacles], dtype=np.float64)
     cr = np.array([c.radius for c in scenario.obstacles], dtype=np.float64)
     rng = np.random.default_rng(0)  # noiseless: the draws do not change the readings
-    return tuple(clean.scan(float(x), float(y), float(t), cx, cy, cr, rng) for x, y, t in poses)
+    shapes = Shapes.from_scenario(scenario)
+    if shapes is None:
+        return tuple(clean.scan(float(x), float(y), float(t), cx, cy, cr, rng) for x, y, t in poses)
+    scans = []
+    for x, y, t in poses:
+        true = np.minimum(
+            clean.true_ranges(float(x), float(y), float(t), cx, cy, cr),
+            clean.shape_ranges(float(x), float(y), float(t), shapes),
+        )
+        scans.append(clean.make_scan(*clean.read(true, rng)))
+    return tuple(scans)

@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
@@ -29,6 +30,9 @@ from numpy.typing import NDArray
 from fuzzynav.errors import InputValueError
 from fuzzynav.sensors.rays import cast_rays, ray_circle_ranges
 from fuzzynav.sensors.scan import Scan
+
+if TYPE_CHECKING:
+    from fuzzynav.geometry import Shapes
 
 __all__ = ["RangeSensor", "SensorSpecError"]
 
@@ -157,6 +161,17 @@ class RangeSensor:
             x, y, theta, self._directions, circle_x, circle_y, circle_radius, self.range_max
         )
         return self._per_beam(t)
+
+    def shape_ranges(self, x: float, y: float, theta: float, shapes: Shapes) -> FloatArray:
+        """Exact range per beam to walls, polygons and a map (``inf`` for a miss) [m].
+
+        The rays are those of :meth:`true_ranges`, turned into the world frame and cast
+        with :meth:`fuzzynav.geometry.Shapes.cast`; combine with ``np.minimum``.
+        """
+        c, s = math.cos(theta), math.sin(theta)
+        d = self._directions
+        world = np.column_stack((c * d[:, 0] - s * d[:, 1], s * d[:, 0] + c * d[:, 1]))
+        return self._per_beam(shapes.cast(x, y, world, self.range_max))
 
     def _per_beam(self, t: FloatArray) -> FloatArray:
         """Ray ranges ``(n_beams * rays_per_beam,)`` -> nearest per beam ``(n_beams,)``."""
