@@ -40,7 +40,7 @@ from numpy.typing import NDArray
 
 from fuzzynav.scenarios.model import GridMap, Polygon, Scenario, Wall
 
-__all__ = ["SEEN_RANGE", "Shapes", "perceive_groups", "segment_distance"]
+__all__ = ["SEEN_RANGE", "Shapes", "has_shapes", "perceive_groups", "segment_distance"]
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.intp]
@@ -50,9 +50,19 @@ _PI = math.pi
 _TWO_PI = 2.0 * math.pi
 _HALF_PI = 0.5 * math.pi
 
-#: Oracle perception sees a wall, polygon or map region within this distance [m] (the
-#: lidar's maximum range, SPEC 10): a long wall is seen as its part within it.
-SEEN_RANGE = 4.0
+#: Oracle perception sees a wall, polygon or map region within this distance [m]: a long
+#: wall is seen as its part within it. 1 m: a wall 1 m away then looks like a small
+#: obstacle, one 0.7 m away already Big (a width of pi/2), as a large circle would.
+SEEN_RANGE = 1.0
+
+
+def has_shapes(scenario: Scenario) -> bool:
+    """Whether ``scenario`` has walls, polygons or a map (anything beyond circles)."""
+    return bool(
+        getattr(scenario, "walls", ())
+        or getattr(scenario, "polygons", ())
+        or getattr(scenario, "grid_map", None) is not None
+    )
 
 
 def _wrap(a: FloatArray) -> FloatArray:

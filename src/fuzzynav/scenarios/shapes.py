@@ -94,12 +94,6 @@ def polygon_problem(points: list[tuple[float, float]]) -> str:
     for i in range(n):
         if points[i] == points[(i + 1) % n]:
             return f"expected distinct consecutive points, got point {i} repeated"
-    area = 0.5 * sum(
-        points[i][0] * points[(i + 1) % n][1] - points[(i + 1) % n][0] * points[i][1]
-        for i in range(n)
-    )
-    if area == 0.0:
-        return "expected a polygon of non-zero area, got collinear points"
     edges = [(points[i], points[(i + 1) % n]) for i in range(n)]
     for i in range(n):
         for j in range(i + 1, n):
@@ -117,6 +111,12 @@ def polygon_problem(points: list[tuple[float, float]]) -> str:
                 continue
             if segments_meet(a, b, c, d):
                 return f"expected a simple polygon, got edges {i} and {j} crossing"
+    area = 0.5 * sum(
+        points[i][0] * points[(i + 1) % n][1] - points[(i + 1) % n][0] * points[i][1]
+        for i in range(n)
+    )
+    if area == 0.0:
+        return "expected a polygon of non-zero area, got collinear points"
     return ""
 
 

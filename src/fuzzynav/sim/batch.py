@@ -39,6 +39,7 @@ from numpy.typing import NDArray
 from fuzzynav.controllers.base import Controller
 from fuzzynav.controllers.batched import BatchController, BatchObservation, batch_controller
 from fuzzynav.errors import InputValueError
+from fuzzynav.geometry import has_shapes
 from fuzzynav.robot.kinematics import step_arrays, wrap_angle
 from fuzzynav.scenarios.model import Scenario
 from fuzzynav.sim.rules import (
@@ -52,6 +53,7 @@ from fuzzynav.sim.simulate import (
     NonFiniteCommandError,
     PerceptionSource,
     SimulationError,
+    simulate,
 )
 from fuzzynav.sim.trajectory import BASE_COLUMNS, COMPUTE_COLUMN, OUTCOMES, Trajectory
 
@@ -249,6 +251,10 @@ def simulate_batch(
         )
     if n == 0:
         return []
+    if any(has_shapes(s) for s in scenarios):
+        return _one_by_one(
+            scenarios, controller, record_internals, inflate, progress, perception, rngs
+        )
     observer = _observer(scenarios, perception, rng, rngs, inflate)
     batch = batch_controller(controller)
     name = str(getattr(controller, "name", type(controller).__name__))
@@ -264,6 +270,43 @@ def simulate_batch(
 
 
 Observer = Callable[..., BatchObservation]
+
+
+def _one_by_one(  # noqa: PLR0917  # simulate_batch's arguments, passed on
+    scenarios: Sequence[Scenario],
+    controller: Controller | BatchController,
+    record_internals: bool,
+    inflate: bool | None,
+    progress: Callable[[int], None] | None,
+    perception: PerceptionSource | None,
+    rngs: Sequence[np.random.Generator] | None,
+) -> list[Trajectory]:
+    """Worlds with walls, polygons or a map: :func:`simulate` episode by episode.
+
+    The batched loop knows circles only; these episodes run one at a time (so they are
+    exactly what ``simulate`` gives, not vectorised). A batched-only controller is refused.
+    """
+    if getattr(controller, "batched", False) or not isinstance(controller, Controller):
+        raise InputValueError(
+            f"simulate_batch: controller {getattr(controller, 'name', controller)!r}: worlds "
+            "with walls, polygons or a map need a single (non-batched) controller"
+        )
+    out = []
+    for i, scenario in enumerate(scenarios):
+        rng = rngs[i] if rngs is not None else None
+        out.append(
+            simulate(
+                scenario,
+                controller,
+                rng=rng,
+                record_internals=record_internals,
+                inflate=inflate,
+                perception=perception,
+            )
+        )
+        if progress is not None:
+            progress(i + 1)
+    return out
 
 
 def _observer(
