@@ -179,3 +179,17 @@ def test_the_png_reader_agrees_with_pillow(tmp_path: Path) -> None:
         img.convert(mode).save(path, optimize=mode == "P")
         back = np.asarray(pil.open(path).convert("RGB"), dtype=np.float64).mean(axis=2) / 255.0
         assert np.allclose(read_image(path), back, atol=1e-12), mode
+
+
+def test_the_trajectory_figure_draws_every_kind(room) -> None:  # type: ignore[no-untyped-def]
+    from fuzzynav.viz.trajectory import plot_trajectory
+
+    tr = simulate(replace(room, time_limit=0.2), make_controller("fuzzy"))
+    fig = plot_trajectory(tr, room)
+    ax = fig.axes[0]
+    gids = [a.get_gid() for a in (*ax.patches, *ax.lines, *ax.images)]
+    assert gids.count("wall") == 5
+    assert gids.count("polygon") == 1
+    assert gids.count("map") == 1
+    xmin, xmax = ax.get_xlim()
+    assert xmin < -0.8 < 4.8 < xmax  # the walls are in view

@@ -32,6 +32,7 @@ from numpy.typing import NDArray
 from fuzzynav.errors import InputValueError
 from fuzzynav.scenarios.model import Scenario
 from fuzzynav.sim.trajectory import Trajectory
+from fuzzynav.viz.shapes import draw_shapes, shape_bounds
 
 if TYPE_CHECKING:  # pragma: no cover - typing only; matplotlib is imported lazily
     from matplotlib.axes import Axes
@@ -213,6 +214,9 @@ def _scene_bounds(
         reach = obstacle.radius + radius
         xs += [obstacle.x - reach, obstacle.x + reach]
         ys += [obstacle.y - reach, obstacle.y + reach]
+    shape_xs, shape_ys = shape_bounds(scenario)
+    xs += shape_xs
+    ys += shape_ys
     return min(xs), max(xs), min(ys), max(ys)
 
 
@@ -232,6 +236,7 @@ def _draw_obstacles_and_goal(ax: Axes, scenario: Scenario) -> None:
         ax.add_patch(Circle((o.x, o.y), o.radius, **_OBSTACLE, zorder=2, gid="obstacle"))
         outline = o.radius + scenario.robot.radius
         ax.add_patch(Circle((o.x, o.y), outline, **_INFLATED, zorder=2, gid="obstacle-inflated"))
+    draw_shapes(ax, scenario)
     goal = scenario.goal
     tolerance = Circle((goal.x, goal.y), goal.tolerance, **_TOLERANCE, ls=(0, (2, 2)), zorder=1)
     tolerance.set_gid("goal-tolerance")
