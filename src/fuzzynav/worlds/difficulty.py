@@ -35,6 +35,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from fuzzynav.geometry import has_shapes
 from fuzzynav.scenarios.model import Scenario
 from fuzzynav.worlds.shortest_path import Box, ShortestPath, shortest_path_to_disc
 
@@ -153,6 +154,10 @@ def optimal_path(scenario: Scenario) -> ShortestPath:
     the tolerance disc (never in a generated world: obstacles keep ``clearance`` from the
     goal).
     """
+    if has_shapes(scenario):  # walls, polygons or a map: the grid reference (issue 15)
+        from fuzzynav.worlds.grid_path import grid_shortest_path  # noqa: PLC0415
+
+        return grid_shortest_path(scenario)
     rr = float(scenario.robot.radius)
     centres = np.array([(c.x, c.y) for c in scenario.obstacles], dtype=np.float64).reshape(-1, 2)
     radii = np.array([c.radius + rr for c in scenario.obstacles], dtype=np.float64)
