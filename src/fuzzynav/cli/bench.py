@@ -31,6 +31,7 @@ import time
 from typing import Any, TextIO
 
 from fuzzynav.distributed import parse_scheduler, require_dask, scheduler_from_env
+from fuzzynav.errors import did_you_mean
 from fuzzynav.experiments.bench import BenchConfig, BenchError, run_bench
 from fuzzynav.limits import JOBS, OBSTACLES, WORLDS, format_amount
 from fuzzynav.sensors.options import add_perception_options, perception_from_options
@@ -38,6 +39,18 @@ from fuzzynav.sensors.options import add_perception_options, perception_from_opt
 __all__ = ["Progress", "handle", "register"]
 
 _MAX_SEED = 2**53  # world seeds are written as TOML numbers: exact up to 2**53
+
+
+def _family(name: str) -> str:
+    """``--family``: a known family, else a :class:`BenchError` (exit 2)."""
+    from fuzzynav.worlds.families import FAMILIES  # noqa: PLC0415
+
+    if name not in FAMILIES:
+        raise BenchError(
+            f"--family: unknown world family {name!r}{did_you_mean(name, FAMILIES)} "
+            f"(families: {', '.join(FAMILIES)})"
+        )
+    return name
 
 
 def register(sub: Any) -> None:
@@ -68,6 +81,11 @@ def register(sub: Any) -> None:
         "--chunk-size", metavar="C", type=int, default=250, help="worlds per task (250)"
     )
     parser.add_argument("--no-plots", action="store_true", help="skip the success plots")
+    parser.add_argument(
+        "--family",
+        default="circles",
+        help="world family: circles (default) or walled (the field's edges as walls)",
+    )
     parser.add_argument(
         "--stuck",
         choices=("on", "off"),
@@ -124,6 +142,7 @@ def handle(args: argparse.Namespace) -> int:
         perception=perception.name,
         faults=faults.describe() if faults is not None else "none",
         stuck=args.stuck == "on",
+        family=_family(args.family),
     )
     progress = Progress(sys.stderr, quiet=bool(args.quiet))
     tic = time.perf_counter()

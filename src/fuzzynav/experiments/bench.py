@@ -126,6 +126,8 @@ class BenchConfig:
         faults: the sensor faults' canonical text
             (:meth:`fuzzynav.sensors.Faults.describe`), ``"none"`` for none.
         stuck: whether the no-progress rule ends episodes (``--stuck on|off``).
+        family: the world family (:mod:`fuzzynav.worlds.families`; ``--family``); stored in
+            ``bench.json`` only when not ``circles``, so older benches resume as they were.
     """
 
     worlds: int
@@ -136,6 +138,7 @@ class BenchConfig:
     perception: str = "oracle"
     faults: str = "none"
     stuck: bool = True
+    family: str = "circles"
 
     @property
     def chunks(self) -> int:
@@ -146,7 +149,10 @@ class BenchConfig:
         return range(chunk * self.chunk_size, min(self.worlds, (chunk + 1) * self.chunk_size))
 
     def to_json(self) -> str:
-        return json.dumps({**asdict(self), "controllers": list(self.controllers)}, indent=2) + "\n"
+        fields = {**asdict(self), "controllers": list(self.controllers)}
+        if self.family == "circles":
+            del fields["family"]
+        return json.dumps(fields, indent=2) + "\n"
 
 
 def command(config: BenchConfig) -> str:
@@ -155,6 +161,8 @@ def command(config: BenchConfig) -> str:
     words.append(f"--controllers {','.join(config.controllers)}")
     if config.obstacles is not None:
         words.append(f"--obstacles {config.obstacles}")
+    if config.family != "circles":
+        words.append(f"--family {config.family}")
     if config.perception != "oracle":
         words.append(f"--perception {config.perception}")
     if config.faults != "none":
@@ -284,12 +292,17 @@ def compute_chunk(
     from fuzzynav.metrics import compute_metrics  # noqa: PLC0415
     from fuzzynav.worlds import generate_world  # noqa: PLC0415
     from fuzzynav.worlds.difficulty import optimal_path  # noqa: PLC0415
+    from fuzzynav.worlds.families import family_optimal_path, family_world  # noqa: PLC0415
 
     spec = world_spec(config)
     worlds = [generate_world(spec, config.seed, i) for i in config.chunk_worlds(chunk)]
     if not config.stuck:
         worlds = [replace(w, scenario=replace(w.scenario, stuck_rule=False)) for w in worlds]
-    l_opt = [optimal_path(w.scenario).length for w in worlds]
+    if config.family != "circles":
+        worlds = [family_world(config.family, w, spec) for w in worlds]
+        l_opt = [family_optimal_path(config.family, w, spec).length for w in worlds]
+    else:
+        l_opt = [optimal_path(w.scenario).length for w in worlds]
     result: ChunkResult = {}
     for name in controllers:
         trajectories = _simulate_worlds(config, worlds, make_controller(name), progress)
