@@ -25,7 +25,13 @@ def test_scenarios_lists_the_six_paper_scenes(capsys: pytest.CaptureFixture[str]
     assert lines[0].split()[:2] == ["name", "obstacles"]
     rows = {line.split()[0]: line.split() for line in lines[1:]}
     # the paper's six and claim 5's pair (SPEC 7 version 2)
-    assert sorted(rows) == ["claims/far", "claims/near", *(f"paper/{p}" for p in "abcdef")]
+    assert sorted(rows) == [
+        "claims/far",
+        "claims/near",
+        *(f"paper/{p}" for p in "abcdef"),
+        "worlds/room",
+    ]
+    assert int(rows["worlds/room"][1]) == 8  # a circle, 5 walls, a polygon, a map
     assert [int(rows[f"paper/{p}"][1]) for p in "abcdef"] == [1, 1, 1, 1, 1, 3]
     assert all(len(row) > 3 for row in rows.values())  # a description follows
 

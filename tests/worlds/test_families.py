@@ -64,3 +64,14 @@ def test_an_unknown_family_says_what_it_knows() -> None:
         InputValueError, match=r"did you mean 'walled'\? \(families: circles, walled\)"
     ):
         check_family("wallled")
+
+
+def test_a_walled_world_file_reads_back(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    from fuzzynav.scenarios.loader import load_scenario
+    from fuzzynav.scenarios.writer import write_scenario
+
+    spec = WorldSpec()
+    walled = family_world("walled", generate_world(spec, 0, 2), spec)
+    back = load_scenario(write_scenario(walled.scenario, tmp_path / "w.toml"))
+    assert back.walls == walled.scenario.walls
+    assert back.obstacles == walled.scenario.obstacles

@@ -13,6 +13,7 @@ from typing import Any, TextIO
 
 from fuzzynav.controllers.registry import list_controllers
 from fuzzynav.scenarios.loader import list_scenarios, load_scenario
+from fuzzynav.scenarios.model import Scenario
 
 __all__ = ["format_controllers", "format_scenarios", "register"]
 
@@ -22,7 +23,7 @@ def format_scenarios() -> str:
     scenarios = [load_scenario(name) for name in list_scenarios()]
     width = max((len(s.name) for s in scenarios), default=4)
     lines = [f"{'name':<{width}}  obstacles  description"]
-    lines += [f"{s.name:<{width}}  {len(s.obstacles):>9}  {s.description}" for s in scenarios]
+    lines += [f"{s.name:<{width}}  {_count(s):>9}  {s.description}" for s in scenarios]
     return "\n".join(lines)
 
 
@@ -68,3 +69,8 @@ def _scenarios(_: argparse.Namespace) -> int:
 
 def _controllers(_: argparse.Namespace) -> int:
     return _print(format_controllers())
+
+
+def _count(s: Scenario) -> int:
+    """Obstacles of every kind: circles, walls, polygons and a map (one)."""
+    return len(s.obstacles) + len(s.walls) + len(s.polygons) + (s.grid_map is not None)

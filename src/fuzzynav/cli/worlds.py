@@ -29,9 +29,10 @@ from typing import Any
 
 from fuzzynav import limits
 from fuzzynav.cli.progress import Heartbeat, Reporter
-from fuzzynav.errors import FuzzynavError
+from fuzzynav.errors import FuzzynavError, InputValueError
 from fuzzynav.outdir import first_missing, prepare_out_dir, remove_empty
 from fuzzynav.scenarios.writer import scenario_to_toml
+from fuzzynav.worlds.families import check_family, family_world
 from fuzzynav.worlds.generator import GeneratedWorld, WorldGenerationError, WorldSpec, iter_worlds
 
 _MAX_SEED = 2**53  # seeds are written into [meta] as TOML numbers: exact up to 2**53
@@ -96,6 +97,11 @@ def register(sub: Any) -> None:
         "--random-start-goal", action="store_true", help="draw the start and the goal too"
     )
     parser.add_argument("--quiet", action="store_true", help="no progress lines on stderr")
+    parser.add_argument(
+        "--family",
+        default="circles",
+        help="world family: circles (default) or walled (the field's edges as walls)",
+    )
     parser.set_defaults(handler=handle)
 
 
@@ -193,6 +199,11 @@ def handle(args: argparse.Namespace) -> int:
         seed = limits.format_amount(args.seed)
         raise WorldsInputError(f"worlds: --seed: expected an integer in [0, 2**53], got {seed}")
     spec = _spec(args)
+    family = str(getattr(args, "family", "circles"))
+    try:
+        check_family(family)
+    except InputValueError as exc:
+        raise WorldsInputError(f"worlds: {exc}") from None
     created = first_missing(args.out)
     out = prepare_out_dir(args.out, option="worlds: --out")
     report = Reporter("worlds", quiet=bool(args.quiet))
@@ -203,7 +214,8 @@ def handle(args: argparse.Namespace) -> int:
     done = [0]
     try:
         with Heartbeat(report, lambda: f"drawing world {done[0] + 1}/{args.n}"):
-            for world in iter_worlds(spec, args.seed, args.n):
+            for drawn in iter_worlds(spec, args.seed, args.n):
+                world = family_world(family, drawn, spec)
                 name = f"{world.scenario.name}.toml"
                 _atomic_write(out / name, scenario_to_toml(world.scenario))
                 writer.writerow(index_row(world, name))
