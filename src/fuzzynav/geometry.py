@@ -102,7 +102,7 @@ def _ray_segments(
     ux = u[:, 0:1]
     uy = u[:, 1:2]
     denom = ux * ey - uy * ex
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         t = (wx * ey - wy * ex) / denom
         s = (wx * uy - wy * ux) / denom
     hit = (denom != 0.0) & (t >= 0.0) & (s >= 0.0) & (s <= 1.0)
@@ -418,7 +418,7 @@ class Shapes:
         gx = (o[0] - self.origin[0]) / res
         gy = (o[1] - self.origin[1]) / res
         # Rays that miss the occupied cells' box (slab test) or reach it beyond range: inf.
-        with np.errstate(divide="ignore", invalid="ignore"):
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             ax = np.where(u[:, 0] != 0.0, (0.0 - gx) / u[:, 0], -np.inf)
             bx = np.where(u[:, 0] != 0.0, (cols - gx) / u[:, 0], np.inf)
             ay = np.where(u[:, 1] != 0.0, (0.0 - gy) / u[:, 1], -np.inf)
@@ -449,7 +449,7 @@ class Shapes:
         ky = np.arange(min(span, rows + 2), dtype=np.float64)
         ux = u[:, 0:1]
         uy = u[:, 1:2]
-        with np.errstate(divide="ignore", invalid="ignore"):
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             first_x = np.where(
                 ux > 0.0, max(math.floor(gx) + 1.0, 0.0), min(math.ceil(gx) - 1.0, float(cols))
             )

@@ -201,8 +201,8 @@ def test_the_interval_holds_every_visible_point(poly: Polygon, p, seen: float) -
 
 
 def test_a_long_wall_is_seen_as_its_part_in_range() -> None:
-    """A 100 m wall 1 m to the left, seen within 4 m: bearing straight left, width 2 atan(4)."""
-    bearing, distance, width = Shapes([Wall(-50, 1, 50, 1)], [], None).perceive(0, 0, 0, 0.0)
+    """A 100 m wall 1 m to the left, seen within 4 m: bearing straight left, width capped."""
+    bearing, distance, width = Shapes([Wall(-50, 1, 50, 1)], [], None).perceive(0, 0, 0, 0.0, 4.0)
     assert distance[0] == pytest.approx(1.0)
     assert bearing[0] == pytest.approx(math.pi / 2)
     assert width[0] == pytest.approx(math.pi / 2)  # capped: 2 acos(1/4) > pi / 2
@@ -211,6 +211,9 @@ def test_a_long_wall_is_seen_as_its_part_in_range() -> None:
     far = math.atan2(1.0, math.sqrt(15.0))
     assert w2[0] == pytest.approx(math.pi / 2 - far, abs=1e-12)
     assert b2[0] == pytest.approx(0.5 * (math.pi / 2 + far), abs=1e-12)
+    # Within the default 1 m, a wall exactly 1 m away is one point: width 0 uninflated.
+    _, _, w3 = Shapes([Wall(-50, 1, 50, 1)], [], None).perceive(0, 0, 0, 0.0)
+    assert w3[0] == pytest.approx(0.0, abs=1e-6)
 
 
 def _scenario(**kw: object) -> Scenario:
