@@ -92,6 +92,7 @@ def test_list_scenarios_gives_the_six_paper_scenes() -> None:
         "claims/near",
         "dynamic/crossing",
         *(f"paper/{p}" for p in "abcdef"),
+        "worlds/room",
     )
 
 

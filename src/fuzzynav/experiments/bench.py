@@ -128,6 +128,8 @@ class BenchConfig:
         stuck: whether the no-progress rule ends episodes (``--stuck on|off``).
         dynamic: moving obstacles added to each world (``--dynamic K``; docs/dynamic.md).
         motion: their kind (``--motion mixed|linear|waypoints|crowd``).
+        family: the world family (:mod:`fuzzynav.worlds.families`; ``--family``); stored in
+            ``bench.json`` only when not ``circles``, so older benches resume as they were.
     """
 
     worlds: int
@@ -140,6 +142,7 @@ class BenchConfig:
     stuck: bool = True
     dynamic: int = 0
     motion: str = "mixed"
+    family: str = "circles"
 
     @property
     def chunks(self) -> int:
@@ -153,6 +156,8 @@ class BenchConfig:
         data = {**asdict(self), "controllers": list(self.controllers)}
         if not self.dynamic:  # a static bench's file (and digest) stays as it was
             del data["dynamic"], data["motion"]
+        if self.family == "circles":
+            del data["family"]
         return json.dumps(data, indent=2) + "\n"
 
 
@@ -162,6 +167,8 @@ def command(config: BenchConfig) -> str:
     words.append(f"--controllers {','.join(config.controllers)}")
     if config.obstacles is not None:
         words.append(f"--obstacles {config.obstacles}")
+    if config.family != "circles":
+        words.append(f"--family {config.family}")
     if config.perception != "oracle":
         words.append(f"--perception {config.perception}")
     if config.faults != "none":
@@ -293,12 +300,17 @@ def compute_chunk(
     from fuzzynav.metrics import compute_metrics  # noqa: PLC0415
     from fuzzynav.worlds import generate_world  # noqa: PLC0415
     from fuzzynav.worlds.difficulty import optimal_path  # noqa: PLC0415
+    from fuzzynav.worlds.families import family_optimal_path, family_world  # noqa: PLC0415
 
     spec = world_spec(config)
     worlds = [generate_world(spec, config.seed, i) for i in config.chunk_worlds(chunk)]
     if not config.stuck:
         worlds = [replace(w, scenario=replace(w.scenario, stuck_rule=False)) for w in worlds]
-    l_opt = [optimal_path(w.scenario).length for w in worlds]  # of the static world
+    if config.family != "circles":
+        worlds = [family_world(config.family, w, spec) for w in worlds]
+        l_opt = [family_optimal_path(config.family, w, spec).length for w in worlds]
+    else:
+        l_opt = [optimal_path(w.scenario).length for w in worlds]  # of the static world
     if config.dynamic:
         from fuzzynav.worlds.moving import add_moving_obstacles  # noqa: PLC0415
 

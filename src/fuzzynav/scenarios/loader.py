@@ -37,6 +37,7 @@ from fuzzynav.scenarios.schema import (
     check_table,
     describe,
 )
+from fuzzynav.scenarios.shapes import check_clear, parse_shapes
 
 __all__ = ["list_scenarios", "load_scenario", "parse_scenario"]
 
@@ -58,6 +59,9 @@ TOP = Table(
         Key("meta", "section"),
         Key("perception", "section"),
         Key("crowd", "section"),
+        Key("walls", "section"),
+        Key("polygons", "section"),
+        Key("map", "section"),
     )
 )
 ROBOT = Table(
@@ -112,6 +116,7 @@ META = Table(
     )
 )
 _SECTIONS = ("robot", "start", "goal", "obstacles", "controller", "meta", "perception")
+# Issue 15's sections (fuzzynav.scenarios.shapes): "walls", "polygons", "map".
 _REQUIRED_SECTIONS = ("start", "goal")
 
 _PACKAGE = "fuzzynav.scenarios"
@@ -341,6 +346,9 @@ def parse_scenario(text: str, *, source: str = "<string>", default_name: str = "
     if robot.model == "ackermann":
         _clear_body(source, start, circles, robot)
     _clear(source, "[goal]", (goal.x, goal.y), circles, robot.radius)
+    walls, polygons, grid_map = parse_shapes(source, doc)
+    for section, point in (("[start]", (start.x, start.y)), ("[goal]", (goal.x, goal.y))):
+        check_clear(source, section, point, walls, polygons, grid_map, robot.radius)
     controller = _controller(source, doc.get("controller", {}))
     meta = check_table(source, "[meta]", doc.get("meta", {}), META)
     inflate = _perception(source, doc.get("perception", {}))
@@ -368,6 +376,9 @@ def parse_scenario(text: str, *, source: str = "<string>", default_name: str = "
         meta=meta,
         inflate=inflate,
         crowd=crowd,
+        walls=walls,
+        polygons=polygons,
+        grid_map=grid_map,
     )
 
 
