@@ -2,7 +2,9 @@
 
 The run goes through the command line (``fuzzynav.cli.main``), into a temporary directory
 removed at interpreter exit. Both ``tests/experiments`` and ``tests/test_report_browser.py``
-use :func:`paper_output`; it runs the command on first use only.
+use :func:`paper_output`; it runs the command on first use only. Where the ``ros`` extra
+is installed (``make test`` installs it) the run also writes its episodes' bags
+(``--bag-dir``, into :attr:`PaperOutput.bags`), which ``tests/ros/test_bag_dir.py`` reads.
 """
 
 from __future__ import annotations
@@ -10,6 +12,7 @@ from __future__ import annotations
 import atexit
 import contextlib
 import functools
+import importlib.util
 import io
 import shutil
 import tempfile
@@ -25,6 +28,7 @@ class PaperOutput:
     code: int
     stdout: str
     stderr: str
+    bags: Path | None  # the --bag-dir (None without the ros extra)
 
 
 @functools.cache
@@ -35,7 +39,9 @@ def paper_output() -> PaperOutput:
     root = Path(tempfile.mkdtemp(prefix="fuzzynav-paper-test-"))
     atexit.register(shutil.rmtree, root, ignore_errors=True)
     out = root / "paper"
+    bags = root / "bags" if importlib.util.find_spec("rosbags") is not None else None
+    extra = ["--bag-dir", str(bags)] if bags is not None else []
     stdout, stderr = io.StringIO(), io.StringIO()
     with contextlib.redirect_stdout(stdout), contextlib.redirect_stderr(stderr):
-        code = main(["paper", "--out", str(out)])
-    return PaperOutput(out, code, stdout.getvalue(), stderr.getvalue())
+        code = main(["paper", "--out", str(out), *extra])
+    return PaperOutput(out, code, stdout.getvalue(), stderr.getvalue(), bags)

@@ -6,6 +6,7 @@
                    [--jobs J] [--resume] [--obstacles K] [--chunk-size C] [--no-plots]
                    [--perception oracle|sonar|lidar] [--faults SPEC] [--stuck on|off]
                    [--scheduler local:N|tcp://HOST:PORT]
+                   [--bag-dir DIR [--bag-storage mcap|db3] [--ros-distro NAME]]
 
 Writes ``results.csv``, ``timing.csv``, ``summary.csv``, ``summary.md`` and
 ``success_vs_*.png`` into ``DIR`` (see :mod:`fuzzynav.experiments.bench`), prints the
@@ -19,7 +20,10 @@ the no-progress rule off (episodes run to their time limit). ``--scheduler`` run
 chunks on Dask (``local:N`` worker processes, or the scheduler at ``tcp://HOST:PORT``;
 ``$DASK_SCHEDULER_ADDRESS`` when the flag is absent; needs ``pip install
 'fuzzynav[dask]'``): the same seed gives the same ``results.csv`` bytes as a local run
-(``docs/scaling.md``). Bad input: exit code 2, one line on stderr.
+(``docs/scaling.md``). ``--bag-dir DIR`` also writes every episode run now as a ROS 2 bag,
+``DIR/world-00012-fuzzy.mcap`` and so on (:mod:`fuzzynav.ros.bagdir`; needs
+``fuzzynav[ros]``; local workers only); each bag appears whole or not at all. Bad input:
+exit code 2, one line on stderr.
 """
 
 from __future__ import annotations
@@ -33,6 +37,7 @@ from typing import Any, TextIO
 from fuzzynav.distributed import parse_scheduler, require_dask, scheduler_from_env
 from fuzzynav.experiments.bench import BenchConfig, BenchError, run_bench
 from fuzzynav.limits import JOBS, OBSTACLES, WORLDS, format_amount
+from fuzzynav.ros.options import add_bag_dir_options, bag_dir_from_options
 from fuzzynav.sensors.options import add_perception_options, perception_from_options
 
 __all__ = ["Progress", "handle", "register"]
@@ -81,6 +86,7 @@ def register(sub: Any) -> None:
     )
     parser.add_argument("--quiet", action="store_true", help="no progress bar on stderr")
     add_perception_options(parser)
+    add_bag_dir_options(parser)
     parser.set_defaults(handler=handle)
 
 
@@ -114,6 +120,12 @@ def handle(args: argparse.Namespace) -> int:
         parse_scheduler(scheduler)
         require_dask()
     perception = perception_from_options(args)
+    if args.bag_dir is not None and scheduler is not None:
+        raise BenchError(
+            "--bag-dir: expected local workers (--jobs), got --scheduler: a Dask worker "
+            "may not see this machine's directory"
+        )
+    bags = bag_dir_from_options(args)  # None without --bag-dir; no rosbags: one line, exit 2
     faults = getattr(perception, "faults", None)
     config = BenchConfig(
         args.worlds,
@@ -136,6 +148,7 @@ def handle(args: argparse.Namespace) -> int:
             progress=progress,
             plots=not args.no_plots,
             scheduler=scheduler,
+            bags=bags,
         )
     except KeyboardInterrupt:
         progress.close()
@@ -145,6 +158,9 @@ def handle(args: argparse.Namespace) -> int:
             file=sys.stderr,
         )
         return 130
+    finally:
+        if bags is not None:
+            bags.clean()  # a worker stopped mid-bag leaves no partial bag
     progress.close()
     summary = os.path.join(args.out, "summary.md")
     with open(summary, encoding="utf-8") as fh:

@@ -3,6 +3,7 @@
 ::
 
     fuzzynav paper [--out DIR] [--jobs J] [--perception oracle|sonar|lidar] [--faults SPEC]
+                   [--bag-dir DIR [--bag-storage mcap|db3] [--ros-distro NAME]]
 
 Runs the six paper scenes with ``fuzzy`` (A), ``spf`` (B) and ``fajen-warren`` (C) in ``J``
 worker processes (default: the number of CPUs) and writes into ``DIR`` (default
@@ -19,6 +20,9 @@ then the claims' verdicts and the time taken. A claim that FAILs is a result, no
 the exit code is 0 (2 for bad arguments, see :mod:`fuzzynav.cli`). With ``--perception
 sonar|lidar`` (and ``--faults``) every controller perceives the obstacles through that
 sensor instead of the paper's exact obstacle list, and the panels show its beams.
+``--bag-dir DIR`` also writes each nominal episode as a ROS 2 bag, ``DIR/A_f-fuzzy.mcap``
+and so on (:mod:`fuzzynav.ros.bagdir`; needs ``fuzzynav[ros]``, checked before any work);
+each bag appears whole or not at all.
 """
 
 from __future__ import annotations
@@ -29,6 +33,7 @@ from typing import Any
 
 from fuzzynav.errors import FuzzynavError
 from fuzzynav.limits import JOBS
+from fuzzynav.ros.options import add_bag_dir_options, bag_dir_from_options
 from fuzzynav.sensors.options import add_perception_options, perception_from_options
 
 __all__ = ["PaperArgumentError", "handle", "register"]
@@ -55,6 +60,7 @@ def register(sub: Any) -> None:
         "--jobs", metavar="J", type=int, default=None, help="worker processes (default: CPUs)"
     )
     add_perception_options(parser)
+    add_bag_dir_options(parser)
     parser.set_defaults(handler=handle)
 
 
@@ -68,13 +74,19 @@ def handle(args: argparse.Namespace) -> int:
     if jobs is not None:
         JOBS.check(jobs, "--jobs")
     perception_from_options(args)  # bad --perception / --faults: exit 2 before any work
+    bags = bag_dir_from_options(args)  # None without --bag-dir; no rosbags: one line, exit 2
 
     def say(line: str) -> None:
         print(line, flush=True)
 
     try:
         result = reproduce(
-            args.out, jobs=jobs, progress=say, perception=args.perception, faults=args.faults
+            args.out,
+            jobs=jobs,
+            progress=say,
+            perception=args.perception,
+            faults=args.faults,
+            bags=bags,
         )
     except KeyboardInterrupt:
         print(
@@ -83,6 +95,9 @@ def handle(args: argparse.Namespace) -> int:
             flush=True,
         )
         return 130
+    finally:
+        if bags is not None:
+            bags.clean()  # a worker stopped mid-bag leaves no partial bag
     for claim in result.claims:
         print(
             f"claim {claim.number}: {claim.verdict} (nominal "
@@ -104,4 +119,6 @@ def handle(args: argparse.Namespace) -> int:
         f"{t['simulations']:.1f} s, figures {t['figures']:.1f} s); open "
         f"{result.out / 'report.html'}"
     )
+    if bags is not None:
+        print(f"{len(result.runs)} bags ({bags.storage}) in {bags.directory}")
     return 0

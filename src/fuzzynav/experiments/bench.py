@@ -271,12 +271,17 @@ def compute_chunk(
     controllers: Sequence[str],
     progress: Callable[[int], None] | None = None,
     done: Callable[[str, list[list[str]], list[list[str]]], None] | None = None,
+    *,
+    bags: Any = None,
 ) -> ChunkResult:
     """Generate ``chunk``'s worlds and run ``controllers`` on them; their rows (no files).
 
     This is what a worker runs (in this process, a pool process or a Dask worker): it
     depends only on its arguments. ``progress(k)`` is called as ``k`` episodes end, and
-    ``done(name, rows, timing)`` as each controller finishes.
+    ``done(name, rows, timing)`` as each controller finishes. ``bags`` (``--bag-dir``: a
+    :class:`fuzzynav.ros.bagdir.BagDir`, made by the CLI; this module never imports
+    ``fuzzynav.ros``) also writes every episode as a bag ``world-<index>-<controller>``
+    (:func:`_simulate_worlds`).
     """
     from dataclasses import replace  # noqa: PLC0415
 
@@ -292,7 +297,9 @@ def compute_chunk(
     l_opt = [optimal_path(w.scenario).length for w in worlds]
     result: ChunkResult = {}
     for name in controllers:
-        trajectories = _simulate_worlds(config, worlds, make_controller(name), progress)
+        trajectories = _simulate_worlds(
+            config, worlds, make_controller(name), progress, bags=bags, name=name
+        )
         rows, timing = [], []
         for world, trajectory, length in zip(worlds, trajectories, l_opt, strict=True):
             metrics = compute_metrics(trajectory, world.scenario)
@@ -327,6 +334,8 @@ def run_chunk(
     controllers: Sequence[str],
     out: Path,
     progress: Callable[[int], None] | None = None,
+    *,
+    bags: Any = None,
 ) -> int:
     """:func:`compute_chunk`, writing each controller's parts as it finishes.
 
@@ -336,7 +345,7 @@ def run_chunk(
     def done(name: str, rows: list[list[str]], timing: list[list[str]]) -> None:
         write_parts(config, out, chunk, name, rows, timing=timing)
 
-    compute_chunk(config, chunk, controllers, progress, done)
+    compute_chunk(config, chunk, controllers, progress, done, bags=bags)
     return len(config.chunk_worlds(chunk)) * len(controllers)
 
 
@@ -345,26 +354,72 @@ def _simulate_worlds(
     worlds: Sequence[Any],
     controller: Any,
     progress: Callable[[int], None] | None,
+    *,
+    bags: Any = None,
+    name: str = "",
 ) -> list[Any]:
     """One controller's trajectories on ``worlds``, batched (:func:`simulate_batch`).
 
     With a sensor, world ``i`` draws from its own ``rng = default_rng([seed, i])`` (the
     same draws for every controller: common random numbers), as if simulated alone.
+    With ``bags`` each episode is also written as a bag; a sensor run then goes in
+    batches of :data:`BAG_BATCH` worlds, so that the recorded scans stay small in memory
+    (an episode's trajectory does not depend on its batch).
     """
+    if bags is None:
+        return _simulate_batch(config, worlds, controller, progress)
+    step = len(worlds) if config.perception == "oracle" else BAG_BATCH
+    trajectories: list[Any] = []
+    for first in range(0, len(worlds), step):
+        part = worlds[first : first + step]
+        scans = bags.batch_scans(len(part))
+        done = _simulate_batch(config, part, controller, progress, scans)
+        for j, (world, trajectory) in enumerate(zip(part, done, strict=True)):
+            bags.write_batched(
+                f"world-{world.index:05d}-{name}",
+                trajectory,
+                world.scenario,
+                scans.of(j),
+                world=world.index,
+                seed=config.seed,
+                perception=config.perception,
+                faults=config.faults,
+            )
+        trajectories.extend(done)
+    return trajectories
+
+
+#: Worlds per batch of a sensor bench that writes bags (``--bag-dir``): their scans are
+#: held until the batch ends (about 12 kB per step and world with lidar).
+BAG_BATCH = 16
+
+
+def _simulate_batch(
+    config: BenchConfig,
+    worlds: Sequence[Any],
+    controller: Any,
+    progress: Callable[[int], None] | None,
+    observed: Any = None,
+) -> list[Any]:
     import numpy as np  # noqa: PLC0415
 
     from fuzzynav.sim.batch import simulate_batch  # noqa: PLC0415
 
     scenarios = [w.scenario for w in worlds]
     if config.perception == "oracle":
-        return simulate_batch(scenarios, controller, progress=progress)
+        return simulate_batch(scenarios, controller, progress=progress, observed=observed)
     from fuzzynav.sensors import make_perception  # noqa: PLC0415
 
     perception = make_perception(config.perception, faults=config.faults)
     rngs = [np.random.default_rng([config.seed, world.index]) for world in worlds]
     # Batched (each episode on its own stream): the same trajectories as simulate(rng=...).
     return simulate_batch(
-        scenarios, controller, progress=progress, perception=perception, rngs=rngs
+        scenarios,
+        controller,
+        progress=progress,
+        perception=perception,
+        rngs=rngs,
+        observed=observed,
     )
 
 
@@ -447,6 +502,7 @@ def run_bench(
     plots: bool = True,
     scheduler: str | None = None,
     log: Callable[[str], None] | None = None,
+    bags: Any = None,
 ) -> bool:
     """Run (or finish, with ``resume``) the bench ``config`` into ``out``.
 
@@ -462,6 +518,9 @@ def run_bench(
         scheduler: run the tasks on Dask (``"local:N"`` or ``"tcp://HOST:PORT"``, see
             :mod:`fuzzynav.distributed`; needs the ``dask`` extra) instead of ``jobs``.
         log: where the lines about redone parts go (default: stderr).
+        bags: also write every episode run now as a ROS 2 bag (``--bag-dir``: a
+            :class:`fuzzynav.ros.bagdir.BagDir`, made by the CLI), in its worker; not
+            with ``scheduler`` (a Dask worker may not see this machine's directory).
 
     Returns:
         True when the bench is complete (results and summary written).
@@ -471,6 +530,11 @@ def run_bench(
     """
     out = Path(out)
     _check_config(config)
+    if bags is not None and scheduler is not None:
+        raise BenchError(
+            "--bag-dir: expected local workers (--jobs), got --scheduler: a Dask worker "
+            "may not see this machine's directory"
+        )
     todo = _prepare(config, out, resume, log or _stderr)
     total = config.worlds * len(config.controllers)
     done = total - sum(len(config.chunk_worlds(c)) * len(n) for c, n in todo)
@@ -494,9 +558,9 @@ def run_bench(
         run_tasks(scheduler, compute_chunk, [(config, c, n) for c, n in tasks], store)
     elif jobs <= 1 or len(tasks) <= 1:
         for chunk, names in tasks:
-            run_chunk(config, chunk, names, out, advance)
+            run_chunk(config, chunk, names, out, advance, bags=bags)
     else:
-        _run_pool(config, tasks, out, jobs, advance)
+        _run_pool(config, tasks, out, jobs, advance, bags=bags)
     if len(tasks) < len(todo):
         return False
     finish(config, out, plots=plots)
@@ -509,6 +573,8 @@ def _run_pool(
     out: Path,
     jobs: int,
     advance: Callable[[int], None],
+    *,
+    bags: Any = None,
 ) -> None:
     """Run the tasks in ``jobs`` processes; episodes ended are reported through a queue.
 
@@ -524,7 +590,7 @@ def _run_pool(
         queue = manager.Queue()
         pool = mp.get_context().Pool(min(jobs, len(tasks)), initializer=_ignore_interrupt)
         try:
-            pending = [pool.apply_async(_task, (config, c, n, out, queue)) for c, n in tasks]
+            pending = [pool.apply_async(_task, (config, c, n, out, queue, bags)) for c, n in tasks]
             pool.close()
             while pending:
                 pending[0].wait(0.2)
@@ -552,8 +618,10 @@ def _ignore_interrupt() -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
-def _task(config: BenchConfig, chunk: int, names: list[str], out: Path, queue: Any) -> int:
-    return run_chunk(config, chunk, names, out, queue.put)
+def _task(  # noqa: PLR0917 - a pool task's arguments, positional
+    config: BenchConfig, chunk: int, names: list[str], out: Path, queue: Any, bags: Any
+) -> int:
+    return run_chunk(config, chunk, names, out, queue.put, bags=bags)
 
 
 def _check_config(config: BenchConfig) -> None:

@@ -163,21 +163,35 @@ def unpack(packed: Packed) -> Trajectory:
     return Trajectory(outcome, scenario_name, controller_name, data)
 
 
-def simulate_task(spec: RunSpec) -> tuple[RunSpec, Packed, float]:
-    """Worker: simulate one episode (the scenario is loaded in the worker)."""
+def simulate_task(spec: RunSpec, bags: Any = None) -> tuple[RunSpec, Packed, float]:
+    """Worker: simulate one episode (the scenario is loaded in the worker).
+
+    ``bags`` (``paper --bag-dir``: a :class:`fuzzynav.ros.bagdir.BagDir`, made by the CLI;
+    this module never imports ``fuzzynav.ros``) also writes the episode as a bag named
+    ``<stem>-<controller>``; the run is bit for bit the one without it.
+    """
     from fuzzynav.scenarios.loader import load_scenario  # noqa: PLC0415
     from fuzzynav.sensors import make_perception  # noqa: PLC0415
     from fuzzynav.sim import simulate  # noqa: PLC0415
 
     start = time.perf_counter()
     scenario = load_scenario(spec.scenario_name)
-    perception = None
+    perception: Any = None
     if spec.perception != "oracle":
         perception = make_perception(spec.perception, faults=spec.faults)
+    if bags is not None:
+        perception = bags.recording(perception)
     controller = build_controller(spec.controller, scenario, spec.params)
     # rng=None: default_rng(0) per episode, so a sensor run is reproducible.
     trajectory = simulate(scenario, controller, rng=None, perception=perception)
-    return spec, pack(trajectory), time.perf_counter() - start
+    seconds = time.perf_counter() - start
+    if bags is not None:
+        params = params_text(spec.params)
+        info = {"panel": spec.label, **({"params": params} if params else {})}
+        bags.write_single(
+            f"{spec.stem}-{spec.controller}", trajectory, scenario, perception, **info
+        )
+    return spec, pack(trajectory), seconds
 
 
 def finish(spec: RunSpec, packed: Packed, seconds: float) -> Run:

@@ -239,6 +239,7 @@ def reproduce(
     perception: str = "oracle",
     faults: str | None = None,
     family: bool | None = None,
+    bags: Any = None,
 ) -> PaperResult:
     """Run the episodes and the robustness family; write every output of SPEC 9 into ``out``.
 
@@ -261,6 +262,8 @@ def reproduce(
         family: run the robustness family and decide the claims (default: with oracle
             perception only, since SPEC 7's claims are about the paper's setting; ``False``:
             the figures and ``summary.csv`` only, no claims).
+        bags: also write each nominal episode as a ROS 2 bag (``--bag-dir``: a
+            :class:`fuzzynav.ros.bagdir.BagDir`, made by the CLI), in its worker.
 
     Returns:
         The runs, the claims' verdicts, the files written and the timings.
@@ -300,7 +303,10 @@ def reproduce(
     )
     with executor:
         try:
-            sim_end = _schedule(executor, specs, plan, out, done, files, measures, say=say) - t0
+            sim_end = (
+                _schedule(executor, specs, plan, out, done, files, measures, say=say, bags=bags)
+                - t0
+            )
         except BaseException:
             # Running tasks (a family task takes a minute) are not waited for: Ctrl-C ends
             # the run now. The pool's processes are private API, hence getattr; taken
@@ -342,6 +348,7 @@ def _schedule(  # noqa: PLR0917 - the scheduler's whole state, passed once
     measures: dict[Any, Any],
     *,
     say: Progress,
+    bags: Any = None,
 ) -> float:
     """Run every episode, family task and figure on ``executor``; fill the containers.
 
@@ -357,7 +364,7 @@ def _schedule(  # noqa: PLR0917 - the scheduler's whole state, passed once
     sim_end = time.perf_counter()
     pending: dict[cf.Future[Any], str] = {}
     for spec in specs:
-        pending[executor.submit(simulate_task, spec)] = "sim"
+        pending[executor.submit(simulate_task, spec, bags)] = "sim"
     for key, kind, payload, path in _static_figures(out):
         submitted.add(key)
         pending[executor.submit(_figure_task, kind, payload, path)] = "fig"

@@ -202,6 +202,7 @@ def simulate_batch(
     progress: Callable[[int], None] | None = None,
     perception: PerceptionSource | None = None,
     rngs: Sequence[np.random.Generator] | None = None,
+    observed: Callable[[int, IntArray, BatchObservation], None] | None = None,
 ) -> list[Trajectory]:
     """Run ``controller`` in every scenario at once (see the module docstring).
 
@@ -225,6 +226,10 @@ def simulate_batch(
             from ``rngs[i]`` exactly what ``simulate(scenarios[i], rng=rngs[i], ...)``
             draws, so its trajectory does not depend on the batch. ``None``: a fresh
             ``np.random.default_rng(0)`` per episode (``simulate``'s default).
+        observed: called as ``observed(k, ids, obs)`` with every step's observation of the
+            running episodes ``ids`` (row ``j`` is episode ``ids[j]``), before the
+            controller sees it; it must not change ``obs`` (``fuzzynav.ros`` records the
+            scans of a sensor run with it).
 
     Returns:
         One trajectory per scenario, in order, each as :func:`~fuzzynav.sim.simulate` would
@@ -259,6 +264,7 @@ def simulate_batch(
         record_internals=record_internals,
         progress=progress,
     )
+    run.observed = observed
     run.loop(BatchPerception.from_scenarios(scenarios, inflate=inflate), batch, observer)
     return run.trajectories()
 
@@ -314,6 +320,7 @@ class _Run:
     ) -> None:
         self.scenarios = scenarios
         self.on_end = progress
+        self.observed: Callable[[int, IntArray, BatchObservation], None] | None = None
         self.name = name
         self.record_internals = record_internals
         n = len(scenarios)
@@ -375,6 +382,8 @@ class _Run:
                 obs = p.observe(ids, (x, y, theta), k * p.dt, v_prev, omega_prev)
             else:
                 obs = observer(p, ids, (x, y, theta), k * p.dt, v_prev, omega_prev)
+            if self.observed is not None:
+                self.observed(k, ids, obs)
             tic = clock()
             cmd = batch.command(obs)
             elapsed = clock() - tic
