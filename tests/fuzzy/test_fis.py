@@ -207,11 +207,62 @@ def test_cli_eval_samples_and_convert(tmp_path: Path, capsys: pytest.CaptureFixt
 
 
 def test_export_refuses_what_fis_cannot_express() -> None:
-    hedged = Engine.from_fll(Engine.from_fis(TIPPER.read_text()).to_fll().replace(
-        "if service is good", "if service is any"))  # fmt: skip
+    hedged = Engine.from_fll(Engine.from_fis(TIPPER.read_text()).to_fll().replace(  # no Octave code
+        "if service is good", "if service is somewhat very good"))  # fmt: skip
     with pytest.raises(FISError, match="FIS cannot express rule"):
         hedged.to_fis()
     spike = Engine.from_fll(Engine.from_fis(TIPPER.read_text()).to_fll().replace(
         "cheap Triangle 0.0 5.0 10.0", "cheap Triangle 0.0 5.0 10.0 0.5"))  # fmt: skip
     with pytest.raises(FISError, match="with a height"):
         spike.to_fis()
+
+
+# -- fuzzylite's own FIS: function MFs, 'any', 'none', MATLAB's padding, refusals ----------
+
+
+def test_function_mf_and_any_load_evaluate_and_round_trip() -> None:
+    out = "MF1='f':'function',[sin(a) / (1 + b)]"
+    text = _fis(_TWO, "0.99 0, 1 (1) : 1", kind="sugeno", out=out)
+    fll = fis_to_fll(text)
+    assert "  term: f Function sin(a) / (1 + b)\n" in fll
+    assert "  rule: if a is any then o is f\n" in fll
+    engine = Engine.from_fis(text)
+    got = engine.evaluate_scalar({"a": 2.0, "b": 3.0})["o"]
+    assert got == pytest.approx(math.sin(2.0) / 4.0, rel=1e-12)
+    again = Engine.from_fis(engine.to_fis())
+    assert again == engine
+    assert again.evaluate_scalar({"a": 2.0, "b": 3.0})["o"] == got
+
+
+def test_no_operator_round_trips_as_an_empty_method() -> None:
+    text = _fis(_TWO, "1 0, 1 (1) : 1").replace("AndMethod='min'", "AndMethod=''")
+    engine = Engine.from_fis(text)
+    assert "  conjunction: none\n" in engine.to_fll()
+    assert "AndMethod=''" in engine.to_fis()
+    assert Engine.from_fis(engine.to_fis()) == engine
+
+
+def test_matlab_zero_padding_is_dropped_not_read_as_a_height() -> None:
+    padded = "MF1='x':'gaussmf',[2 3 0 0]\nMF2='y':'trimf',[0 10 10]"
+    fll = fis_to_fll(_fis(padded, "1 0, 1 (1) : 1"))
+    assert "  term: x Gaussian 3.0 2.0\n" in fll  # no height 0 (a term identically 0)
+    height = "MF1='x':'gaussmf',[2 3 0.5]\nMF2='y':'trimf',[0 10 10]"
+    assert "  term: x Gaussian 3.0 2.0 0.5\n" in fis_to_fll(_fis(height, "1 0, 1 (1) : 1"))
+
+
+@pytest.mark.parametrize(
+    ("edit", "expected"),
+    [
+        (("Type='mamdani'", "Type='hybrid'"), "per-output defuzzifiers"),
+        (("1 0, 1 (1) : 1", "0 0, 1 (1) : 2"), "chaining"),
+        (("NumMFs=2\nMF1='lo'", "NumMFs=2\nMF1='x':'trimf',[0 0 1]\nMF1='lo'"), "given twice"),
+    ],
+)
+def test_what_fuzzylite_s_fis_cannot_hold_is_one_line(
+    edit: tuple[str, str], expected: str
+) -> None:
+    text = _fis(_TWO, "1 0, 1 (1) : 1").replace(*edit)
+    with pytest.raises(FISError, match=r"^f\.fis:\d+:1: ") as info:
+        Engine.from_fis(text, source="f.fis")
+    assert expected in str(info.value)
+    assert "\n" not in str(info.value)

@@ -68,6 +68,7 @@ _MF: dict[str, tuple[str, tuple[int, ...] | None]] = {
     "arcmf": ("Arc", None),
     "semiellipsemf": ("SemiEllipse", None),
     "discretemf": ("Discrete", None),
+    "function": ("Function", None),  # fuzzylite's FIS: an expression, not numbers
 }
 _FLL_TO_MF = {fll: (mf, perm) for mf, (fll, perm) in _MF.items()}
 _TNORM = {
@@ -87,7 +88,7 @@ _DEFUZZ = {
     "wtsum": "WeightedSum",
 }  # fmt: skip
 _HEDGE_OF_FRACTION = {1: ("seldom",), 5: ("somewhat",), 20: ("very",), 30: ("extremely",),
-                      40: ("very", "very")}  # fmt: skip
+                      40: ("very", "very"), 99: ("any",)}  # fmt: skip
 _FRACTION_OF_HEDGES = {v: k for k, v in _HEDGE_OF_FRACTION.items()}
 _SECTION = re.compile(r"\[(System|Input\d+|Output\d+|Rules)\]$")
 _KEYVAL = re.compile(r"([A-Za-z]\w*)\s*=\s*(.*)$")
@@ -125,6 +126,13 @@ class _Reader:
             kv = _KEYVAL.match(line)
             if not kv:
                 raise self.fail(number, 1, f"expected 'Key=Value' in [{kind}], got {line!r}")
+            if kv.group(1) in keys:
+                raise self.fail(
+                    number,
+                    1,
+                    f"{kv.group(1)}= given twice in [{kind}] (first on line "
+                    f"{keys[kv.group(1)][0]})",
+                )
             keys[kv.group(1)] = (number, kv.group(2).strip())
 
     def fail(self, line: int, column: int, message: str) -> FISError:
@@ -160,6 +168,14 @@ class _Reader:
                 system["Type"][0],
                 1,
                 f"Type: expected 'mamdani', 'sugeno', 'tsukamoto' or 'hybrid', got {kind!r}",
+            )
+        if kind == "hybrid":
+            raise self.fail(
+                system["Type"][0],
+                1,
+                "Type='hybrid': a FIS file has one DefuzzMethod for every output, so it cannot "
+                "express a hybrid engine's per-output defuzzifiers (fuzzylite's own importer "
+                "applies DefuzzMethod to all outputs); read the engine's .fll instead",
             )
 
         def method(key: str, table: dict[str, str], default: str) -> str:
@@ -220,12 +236,16 @@ class _Reader:
                     raise self.fail(
                         number, 1, f"{key}: expected 'NAME':'TYPE',[PARAMETERS], got {value!r}"
                     )
-                tname, mf, params = (
-                    _identifier(m.group(1)),
-                    m.group(2),
-                    self.numbers(number, m.group(3), key),
-                )
+                tname, mf = _identifier(m.group(1)), m.group(2)
                 renamed |= tname != m.group(1)
+                if mf == "function":  # fuzzylite's FIS: the expression between the brackets
+                    expression = m.group(3).strip()
+                    if not expression or "\n" in expression:
+                        raise self.fail(number, 1, f"{key}: expected an expression in [...]")
+                    terms.append(tname)
+                    lines.append(f"  term: {tname} Function {expression}")
+                    continue
+                params = self.numbers(number, m.group(3), key)
                 if mf not in _MF:
                     raise self.fail(
                         number,
@@ -234,6 +254,15 @@ class _Reader:
                     )
                 fll, perm = _MF[mf]
                 height = ""
+                if perm is not None and len(params) > len(perm) and not any(params[len(perm) :]):
+                    # MATLAB's old files pad every MF to the longest parameter list with
+                    # zeros (gaussmf [0.2 0.5 0 0]); fuzzylite's own conversions of them drop
+                    # the padding too (a height of 0 would make the term identically 0)
+                    del params[len(perm) :]
+                elif fll == "Linear" and len(params) > n_inputs + 1 and not any(
+                    params[n_inputs + 1 :]
+                ):
+                    del params[n_inputs + 1 :]
                 if perm is not None and fll != "Constant" and len(params) == len(perm) + 1:
                     height = f" {params.pop()!r}"  # fuzzylite's export: a trailing height
                 if perm is not None:
@@ -295,6 +324,9 @@ class _Reader:
                 name, terms = variables[offset + j]
                 whole = int(abs(value))
                 fraction = round((abs(value) - whole) * 100)
+                if fraction == 99 and whole == 0:  # fuzzylite's 0.99: 'any', no term
+                    out.append(f"{name} is {'not ' if value < 0 else ''}any")
+                    continue
                 if not 1 <= whole <= len(terms) or (
                     fraction and fraction not in _HEDGE_OF_FRACTION
                 ):
@@ -310,6 +342,14 @@ class _Reader:
 
         antecedent = props(ins, 0)
         consequent = props(outs, n_inputs)
+        if not antecedent and consequent:
+            raise self.fail(
+                number,
+                1,
+                "rule: no input index: fuzzylite's FIS export of a rule whose antecedent names "
+                "output variables (chaining), which FIS cannot express (fuzzylite's importer "
+                "drops the rule); read the engine's .fll instead",
+            )
         if not antecedent or not consequent:
             raise self.fail(number, 1, "rule: expected at least one input and one output index")
         joined = (" and " if connection == "1" else " or ").join(antecedent)
@@ -386,10 +426,11 @@ def engine_to_fis(engine: Engine) -> str:
     lines = ["[System]", f"Name='{system.name}'", f"Type='{kind}'", "Version=2.0",
              f"NumInputs={len(system.inputs)}", f"NumOutputs={len(outs)}",
              f"NumRules={len(block.rules)}",
-             f"AndMethod='{inv.get(block.conjunction or 'Minimum', 'min')}'",
-             f"OrMethod='{sinv.get(block.disjunction or 'Maximum', 'max')}'",
-             f"ImpMethod='{inv[block.implication or 'AlgebraicProduct']}'",
-             f"AggMethod='{sinv[agg or 'UnboundedSum']}'",
+             # none (no operator) is '', as fuzzylite's export writes it
+             f"AndMethod='{inv[block.conjunction] if block.conjunction else ''}'",
+             f"OrMethod='{sinv[block.disjunction] if block.disjunction else ''}'",
+             f"ImpMethod='{inv[block.implication] if block.implication else ''}'",
+             f"AggMethod='{sinv[agg] if agg else ''}'",
              f"DefuzzMethod='{dinv[defuzzifier]}'"]  # fmt: skip
     groups: tuple[tuple[str, tuple[Variable, ...]], ...] = (
         ("Input", system.inputs),
@@ -411,6 +452,10 @@ def engine_to_fis(engine: Engine) -> str:
                         f"term {t.name!r} ({fll}{', with a height' if fll in _FLL_TO_MF else ''})"
                     )
                 mf, perm = _FLL_TO_MF[fll]
+                if fll == "Function":
+                    text = getattr(t, "expression_text", "")
+                    lines.append(f"MF{k}='{t.name}':'function',[{text}]")
+                    continue
                 params = list(t.parameters)
                 if perm is not None:
                     out = [0.0] * len(perm)
@@ -433,14 +478,15 @@ def engine_to_fis(engine: Engine) -> str:
             sign = -1.0 if hedges[:1] == ("not",) else 1.0
             hedges = hedges[1:] if sign < 0 else hedges
             if (
-                p.term is None
+                (p.term is None) != (hedges == ("any",))
                 or (hedges and hedges not in _FRACTION_OF_HEDGES)
                 or index[names.index(p.variable)] != 0
             ):
-                raise refuse(f"rule {rule.text!r} (hedges, 'any' or a variable named twice)")
+                raise refuse(f"rule {rule.text!r} (hedges or a variable named twice)")
             terms = [t.name for t in (*system.inputs, *outs)[names.index(p.variable)].terms]
+            whole = 0 if p.term is None else terms.index(p.term) + 1
             index[names.index(p.variable)] = sign * (
-                terms.index(p.term) + 1 + _FRACTION_OF_HEDGES.get(hedges, 0) / 100
+                whole + _FRACTION_OF_HEDGES.get(hedges, 0) / 100
             )
         n = len(system.inputs)
         conn = "2" if ops == {"or"} else "1"
