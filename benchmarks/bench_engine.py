@@ -35,6 +35,18 @@ Every peer is first checked against the reference at a few hand-picked points (n
 fired, the phi_o = 0 tie-break, saturation, interior); an error above
 ``PEER_TOLERANCE`` means the peer was mis-built and stops the run. The Markdown table is
 printed and written to ``benchmarks/results/engine.md`` with the machine and the date.
+
+A second table, in the same run, puts fuzzynav beside pyfuzzylite on engine families beyond
+the paper's Mamdani systems: two engines written here (not fuzzylite's GPL examples), a
+Takagi-Sugeno engine (:data:`TAKAGI_SUGENO`: Linear and Constant terms, WeightedAverage)
+and a hedged Mamdani engine (:data:`HEDGED`: very, somewhat, not, extremely; Gaussian
+inputs, Triangle outputs, AlgebraicProduct/AlgebraicSum, default nan). One evaluation:
+``Engine.evaluate_scalar`` against pyfuzzylite's scalar ``process()`` over
+``FAMILY_SINGLE`` points; batch: one ``Engine.evaluate`` call against one vectorised
+``process()`` on ``FAMILY_BATCH`` points; each the median of ``FAMILY_REPEATS`` runs (by
+``peers/fuzzylite_family_worker.py`` in pyfuzzylite's venv). The outputs are checked
+against each other first (Takagi-Sugeno to 1e-9; the hedged Mamdani to fuzzylite's
+resolution, 1e-3 of the range) and a larger difference stops the run.
 """
 
 from __future__ import annotations
@@ -68,6 +80,76 @@ from peers.timing import (
 FloatArray = NDArray[np.float64]
 PeerFn = Callable[[Mapping[str, float]], float]
 """A peer's one evaluation: input name -> value in, the output [rad/s] out."""
+
+FAMILY_BATCH = 5_000
+FAMILY_SINGLE = 200
+FAMILY_REPEATS = 5
+
+TAKAGI_SUGENO = """Engine: ts_demo
+InputVariable: a
+  range: 0.0 10.0
+  lock-range: true
+  term: low Ramp 10.0 0.0
+  term: mid Triangle 0.0 5.0 10.0
+  term: high Ramp 0.0 10.0
+InputVariable: b
+  range: -1.0 1.0
+  lock-range: true
+  term: neg Gaussian -1.0 0.6
+  term: pos Gaussian 1.0 0.6
+OutputVariable: y
+  range: -20.0 20.0
+  lock-range: false
+  aggregation: none
+  defuzzifier: WeightedAverage TakagiSugeno
+  default: nan
+  lock-previous: false
+  term: flat Constant 1.5
+  term: rise Linear 1.0 2.0 0.5
+  term: fall Linear -1.0 0.5 3.0
+RuleBlock: rules
+  conjunction: AlgebraicProduct
+  disjunction: Maximum
+  implication: none
+  activation: General
+  rule: if a is low and b is neg then y is fall
+  rule: if a is mid then y is flat
+  rule: if a is high or b is pos then y is rise
+  rule: if a is high and b is neg then y is fall with 0.5
+"""
+
+HEDGED = """Engine: hedged_demo
+InputVariable: a
+  range: 0.0 10.0
+  lock-range: true
+  term: low Gaussian 0.0 2.5
+  term: mid Gaussian 5.0 2.0
+  term: high Gaussian 10.0 2.5
+InputVariable: b
+  range: 0.0 1.0
+  lock-range: true
+  term: small Triangle 0.0 0.0 0.6
+  term: large Triangle 0.4 1.0 1.0
+OutputVariable: z
+  range: 0.0 30.0
+  lock-range: false
+  aggregation: Maximum
+  defuzzifier: Centroid
+  default: nan
+  lock-previous: false
+  term: little Triangle 0.0 5.0 12.0
+  term: some Triangle 8.0 15.0 22.0
+  term: much Triangle 18.0 25.0 30.0
+RuleBlock: rules
+  conjunction: AlgebraicProduct
+  disjunction: AlgebraicSum
+  implication: Minimum
+  activation: General
+  rule: if a is very low or b is extremely small then z is little
+  rule: if a is somewhat mid and b is not small then z is some
+  rule: if a is very very high then z is much
+  rule: if a is not extremely mid and b is somewhat large then z is much with 0.5
+"""
 
 SEED = 20261214
 GRID_POINTS = 43  # odd: the centre is on it; 41 would sit exactly on skfuzzy's samples
@@ -240,6 +322,21 @@ def measure_python_peer(
     return Row(label, version, scalar, batch, note, errors)
 
 
+def run_worker(python: str, name: str, request: Mapping[str, Any]) -> Any:
+    """Run ``peers/NAME`` in pyfuzzylite's interpreter with ``request`` as JSON; its answer."""
+    worker = HERE / "peers" / name
+    done = subprocess.run(
+        [python, str(worker)],
+        input=json.dumps(request),
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    if done.returncode != 0:
+        raise SystemExit(f"bench_engine: {worker.name} failed:\n{done.stderr.strip()}")
+    return json.loads(done.stdout)
+
+
 def measure_fuzzylite(cases: list[Case]) -> tuple[list[Row], dict[str, str]]:
     """pyfuzzylite, through ``peers/fuzzylite_worker.py`` in its own interpreter."""
     python = os.environ.get("FUZZYNAV_FUZZYLITE_PYTHON", "")
@@ -271,17 +368,7 @@ def measure_fuzzylite(cases: list[Case]) -> tuple[list[Row], dict[str, str]]:
             for c in cases
         ],
     }
-    worker = HERE / "peers" / "fuzzylite_worker.py"
-    done = subprocess.run(
-        [python, str(worker)],
-        input=json.dumps(request),
-        capture_output=True,
-        text=True,
-        check=False,
-    )
-    if done.returncode != 0:
-        raise SystemExit(f"bench_engine: {worker.name} failed:\n{done.stderr.strip()}")
-    answer = json.loads(done.stdout)
+    answer = run_worker(python, "fuzzylite_worker.py", request)
     by_case = {c.system.name: c for c in cases}
     rows = []
     for variant in variants:
@@ -307,6 +394,54 @@ def measure_fuzzylite(cases: list[Case]) -> tuple[list[Row], dict[str, str]]:
         )
     meta = {"pyfuzzylite interpreter": f"python {answer['python']}, numpy {answer['numpy']}"}
     return rows, meta
+
+
+def measure_families(rng: np.random.Generator) -> str:
+    """fuzzynav beside pyfuzzylite on :data:`TAKAGI_SUGENO` and :data:`HEDGED` (a table)."""
+    from fuzzynav.fuzzy import Engine
+
+    python = os.environ.get("FUZZYNAV_FUZZYLITE_PYTHON", "")
+    lines = [
+        "| engine | fuzzynav one eval [us] | pyfuzzylite one eval [us] | ratio "
+        "| fuzzynav batch [ns/eval] | pyfuzzylite batch [ns/eval] | ratio | max diff |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for label, fll, tolerance in (
+        ("Takagi-Sugeno (`ts_demo`)", TAKAGI_SUGENO, 1e-9),
+        ("hedged Mamdani (`hedged_demo`)", HEDGED, 1e-3 * 30.0),
+    ):
+        engine = Engine.from_fll(fll)
+        inputs = {v.name: rng.uniform(*v.universe, FAMILY_BATCH) for v in engine.inputs}
+        request = {
+            "fll": fll,
+            "inputs": {k: v.tolist() for k, v in inputs.items()},
+            "single": FAMILY_SINGLE,
+            "repeats": FAMILY_REPEATS,
+        }
+        theirs = run_worker(python, "fuzzylite_family_worker.py", request)
+        out = engine.outputs[0].name
+        ours = engine.evaluate(inputs)[out]
+        expected = np.asarray(theirs["outputs"][out], dtype=np.float64)
+        diff = float(np.nanmax(np.abs(ours - expected)))
+        if diff > tolerance or not np.array_equal(np.isnan(ours), np.isnan(expected)):
+            raise SystemExit(f"bench_engine: {engine.name}: pyfuzzylite differs by {diff:.3g}")
+        points = [{k: float(v[i]) for k, v in inputs.items()} for i in range(FAMILY_SINGLE)]
+
+        def singles(e: Any = engine, ps: list[dict[str, float]] = points) -> None:
+            for p in ps:
+                e.evaluate_scalar(p)
+
+        def batch(e: Any = engine, x: dict[str, FloatArray] = inputs) -> object:
+            return e.evaluate(x)
+
+        single_ns = once_seconds(singles, FAMILY_REPEATS) / FAMILY_SINGLE * 1e9
+        batch_ns = once_seconds(batch, FAMILY_REPEATS) / FAMILY_BATCH * 1e9
+        fs, fb = float(theirs["single_ns"]), float(theirs["batch_ns"])
+        lines.append(
+            f"| {label} | {single_ns / 1e3:.1f} | {fs / 1e3:.1f} | {fs / single_ns:.1f}x "
+            f"| {batch_ns:,.0f} | {fb:,.0f} | {fb / batch_ns:.1f}x | {diff:.2g} |"
+        )
+    return "\n".join(lines)
 
 
 def main() -> int:
@@ -361,6 +496,9 @@ def main() -> int:
         )
     )
 
+    stage("engine families: Takagi-Sugeno and hedged, fuzzynav beside pyfuzzylite")
+    families = measure_families(rng)
+
     stage("done")
     machine = machine_description(load_at_start, meta)
     consistency = " / ".join(f"{c.reference_consistency:.1e}" for c in cases)
@@ -385,6 +523,15 @@ def main() -> int:
             "less so."
         )
     text = render(rows, machine, method, fuzzynav_problem)
+    text += (
+        "\n## Engine families beyond the paper's systems\n\n"
+        f"Same run and machine. One eval: `evaluate_scalar` over {FAMILY_SINGLE} random points "
+        f"against pyfuzzylite's scalar `process()`; batch: one call on {FAMILY_BATCH:,} points "
+        "against one vectorised `process()`; medians of "
+        f"{FAMILY_REPEATS} runs. Ratio: pyfuzzylite's time over fuzzynav's. Max diff: "
+        "between the two libraries' batch outputs (pyfuzzylite's Centroid resolution is "
+        "1000).\n\n" + families + "\n"
+    )
     print()
     print(text)
     RESULTS.parent.mkdir(parents=True, exist_ok=True)

@@ -7,11 +7,12 @@ be created, is a one-line :class:`OutputDirError` (exit code 2 on the command li
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 from fuzzynav.errors import FuzzynavError
 
-__all__ = ["OutputDirError", "first_missing", "prepare_out_dir", "remove_empty"]
+__all__ = ["OutputDirError", "check_writable", "first_missing", "prepare_out_dir", "remove_empty"]
 
 
 class OutputDirError(FuzzynavError, OSError):
@@ -38,6 +39,21 @@ def prepare_out_dir(out: str | Path, *, option: str = "--out") -> Path:
             f"{option} {path}: cannot create directory: {exc.strerror or exc}"
         ) from None
     return path
+
+
+def check_writable(out: str | Path, *, option: str = "--out") -> None:
+    """One clean :class:`OutputDirError` before any work when ``out`` cannot take a file.
+
+    A probe file ``.fuzzynav-write-test-<pid>`` is written and removed.
+    """
+    probe = Path(out) / f".fuzzynav-write-test-{os.getpid()}"
+    try:
+        probe.write_bytes(b"")
+        probe.unlink()
+    except OSError as exc:
+        raise OutputDirError(
+            f"{option} {out}: cannot write into the directory: {exc.strerror or exc}"
+        ) from None
 
 
 def first_missing(out: str | Path) -> Path | None:

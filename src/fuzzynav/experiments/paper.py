@@ -42,7 +42,7 @@ from fuzzynav.experiments.episodes import (
     simulate_task,
     unpack,
 )
-from fuzzynav.outdir import OutputDirError, prepare_out_dir
+from fuzzynav.outdir import check_writable, prepare_out_dir
 
 if TYPE_CHECKING:  # pragma: no cover - typing only
     from fuzzynav.scenarios.model import Scenario
@@ -219,18 +219,6 @@ def worker_count(jobs: int, tasks: int) -> int:
     return max(1, min(jobs, tasks, os.cpu_count() or 1))
 
 
-def _check_writable(out: Path) -> None:
-    """One clean error before any work when ``out`` cannot take a file."""
-    probe = out / ".fuzzynav-write-test"
-    try:
-        probe.write_bytes(b"")
-        probe.unlink()
-    except OSError as exc:
-        raise OutputDirError(
-            f"--out {out}: cannot write into the directory: {exc.strerror or exc}"
-        ) from None
-
-
 def reproduce(
     out: str | os.PathLike[str] = "out/paper",
     *,
@@ -286,7 +274,7 @@ def reproduce(
     say = progress or (lambda _line: None)
     out = Path(out)
     prepare_out_dir(out)
-    _check_writable(out)
+    check_writable(out)
     t0 = time.perf_counter()
     specs = paper_specs(chosen.name, fault_text)
     if family is None:

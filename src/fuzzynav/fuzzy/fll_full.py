@@ -20,7 +20,7 @@ from typing import Any
 
 from fuzzynav.errors import FLLError, FuzzynavError, did_you_mean
 from fuzzynav.fuzzy.expression import parse_expression
-from fuzzynav.fuzzy.fll_reader import _KEYS, _Entry, _Reader, _Section
+from fuzzynav.fuzzy.fll_reader import _Entry, _Reader, _Section
 from fuzzynav.fuzzy.general import (
     ACTIVATIONS,
     COMPARATORS,
@@ -157,14 +157,11 @@ class _FullReader(_Reader):
         # A term name given twice is allowed, as in pyfuzzylite (rules name the last).
         return tuple(self.full_term(t, known, n_inputs) for t in section.terms)
 
+    def range_number(self, entry: _Entry, text: str) -> float:
+        return self.finite(entry, text, "range")
+
     def universe(self, section: _Section, name: str) -> tuple[float, float]:
-        entry = section.entries.get("range")
-        if entry is None:
-            raise self.fail(section.line, f"{section.kind} {name!r}: missing 'range: LOW HIGH'")
-        bounds = entry.value.split()
-        if len(bounds) != 2:
-            raise self.fail(entry.line, f"range: expected two numbers, got {entry.value!r}")
-        low, high = (self.finite(entry, b, "range") for b in bounds)
+        entry, low, high = self.range_bounds(section, name)
         if not low <= high:
             raise self.fail(
                 entry.line,
@@ -421,21 +418,8 @@ class _FullReader(_Reader):
             )
 
     def system(self) -> FllSystem:
-        by_kind: dict[str, list[_Section]] = {kind: [] for kind in _KEYS}
-        for section in self.sections:
-            by_kind[section.kind].append(section)
-        if not by_kind["Engine"]:
-            raise self.fail(1, "missing 'Engine: NAME' (the first section)")
-        if len(by_kind["Engine"]) > 1:
-            raise self.fail(by_kind["Engine"][1].line, "a second 'Engine:' section; expected one")
-        head = by_kind["Engine"][0]
-        self.name(head.line, head.value, "Engine")
-        sections = by_kind["InputVariable"] + by_kind["OutputVariable"]
-        names = [s.value for s in sections]
-        for section in sections:
-            if names.count(section.value) > 1:
-                raise self.fail(section.line, f"variable {section.value!r} is defined twice")
-        known = frozenset(names)
+        by_kind, head = self.head()
+        known = frozenset(self.variable_names(by_kind))
         n = len(by_kind["InputVariable"])
         inputs = {
             v.name: v for v in (self.full_input(s, known, n) for s in by_kind["InputVariable"])

@@ -189,6 +189,32 @@ class _Reader:
         return name
 
     # -- pass 2: sections -> objects ---------------------------------------------------
+    def head(self) -> tuple[dict[str, list[_Section]], _Section]:
+        """The sections by kind, and the one ``Engine`` section (its name checked).
+
+        Both readers start here: this one (the classic subset) and the complete
+        language's (:mod:`fuzzynav.fuzzy.fll_full`, a subclass).
+        """
+        by_kind: dict[str, list[_Section]] = {kind: [] for kind in _KEYS}
+        for section in self.sections:
+            by_kind[section.kind].append(section)
+        if not by_kind["Engine"]:
+            raise self.fail(1, "missing 'Engine: NAME' (the first section)")
+        if len(by_kind["Engine"]) > 1:
+            raise self.fail(by_kind["Engine"][1].line, "a second 'Engine:' section; expected one")
+        head = by_kind["Engine"][0]
+        self.name(head.line, head.value, "Engine")
+        return by_kind, head
+
+    def variable_names(self, by_kind: dict[str, list[_Section]]) -> list[str]:
+        """Input then output names; a name defined twice is an error at its second line."""
+        sections = by_kind["InputVariable"] + by_kind["OutputVariable"]
+        names = [s.value for s in sections]
+        for section in sections:
+            if names.count(section.value) > 1:
+                raise self.fail(section.line, f"variable {section.value!r} is defined twice")
+        return names
+
     def term(self, entry: _Entry) -> Term:
         parts = entry.value.split()
         if len(parts) < 2:
@@ -215,16 +241,25 @@ class _Reader:
         except FuzzynavError as exc:
             raise self.fail(entry.line, str(exc)) from exc
 
-    def common(self, section: _Section) -> dict[str, Any]:
-        name = self.name(section.line, section.value, section.kind)
-        self.boolean(section, "enabled", True, only=True)
+    def range_bounds(self, section: _Section, name: str) -> tuple[_Entry, float, float]:
+        """The ``range:`` entry of a variable and its two numbers (:meth:`range_number`)."""
         entry = section.entries.get("range")
         if entry is None:
             raise self.fail(section.line, f"{section.kind} {name!r}: missing 'range: LOW HIGH'")
         bounds = entry.value.split()
         if len(bounds) != 2:
             raise self.fail(entry.line, f"range: expected two numbers, got {entry.value!r}")
-        low, high = (self.number(entry, b, "range") for b in bounds)
+        low, high = (self.range_number(entry, b) for b in bounds)
+        return entry, low, high
+
+    def range_number(self, entry: _Entry, text: str) -> float:
+        """One bound of a range (the classic subset: a finite number)."""
+        return self.number(entry, text, "range")
+
+    def common(self, section: _Section) -> dict[str, Any]:
+        name = self.name(section.line, section.value, section.kind)
+        self.boolean(section, "enabled", True, only=True)
+        entry, low, high = self.range_bounds(section, name)
         if not low < high:
             kind = "empty" if low == high else "reversed"
             raise self.fail(
@@ -352,15 +387,7 @@ class _Reader:
         # Imported here: engine.py delegates Engine.from_fll to this module.
         from fuzzynav.fuzzy.engine import Engine  # noqa: PLC0415
 
-        by_kind: dict[str, list[_Section]] = {kind: [] for kind in _KEYS}
-        for section in self.sections:
-            by_kind[section.kind].append(section)
-        if not by_kind["Engine"]:
-            raise self.fail(1, "missing 'Engine: NAME' (the first section)")
-        if len(by_kind["Engine"]) > 1:
-            raise self.fail(by_kind["Engine"][1].line, "a second 'Engine:' section; expected one")
-        head = by_kind["Engine"][0]
-        self.name(head.line, head.value, "Engine")
+        by_kind, head = self.head()
         inputs = {v.name: v for v in map(self.input, by_kind["InputVariable"])}
         built = [self.output(s) for s in by_kind["OutputVariable"]]
         outputs = {v.name: v for v, _ in built}
@@ -368,10 +395,7 @@ class _Reader:
         if len(aggregations) > 1:
             line = by_kind["OutputVariable"][1].line
             raise self.fail(line, "outputs use different aggregations; fuzzynav needs one for all")
-        names = [s.value for s in by_kind["InputVariable"] + by_kind["OutputVariable"]]
-        for section in by_kind["InputVariable"] + by_kind["OutputVariable"]:
-            if names.count(section.value) > 1:
-                raise self.fail(section.line, f"variable {section.value!r} is defined twice")
+        self.variable_names(by_kind)
         operators, rule_entries = self.rule_blocks(by_kind["RuleBlock"])
         rules = [self.rule(e, i, inputs, outputs) for i, e in enumerate(rule_entries, start=1)]
         description = head.entries["description"].value if "description" in head.entries else ""

@@ -70,7 +70,7 @@ NUMERIC_MAX_POINTS = 8_193
 
 
 def _w(cond: object, a: object, b: object) -> FloatArray:
-    return np.where(cond, a, b).astype(np.float64)  # type: ignore[call-overload, no-any-return]
+    return np.where(cond, a, b).astype(np.float64, copy=False)  # type: ignore[call-overload, no-any-return]
 
 
 TNORMS: dict[str, Norm] = {
@@ -259,109 +259,113 @@ class FllTerm(Term):
         self, x: FloatArray, env: Mapping[str, FloatArray], inputs: Sequence[FloatArray] = ()
     ) -> FloatArray:
         """The degree at ``x``; ``env`` (variable values) for Function, ``inputs`` for Linear."""
+        with np.errstate(all="ignore"):
+            return self.membership_quiet(x, env, inputs)
+
+    def membership_quiet(
+        self, x: FloatArray, env: Mapping[str, FloatArray], inputs: Sequence[FloatArray] = ()
+    ) -> FloatArray:
+        """:meth:`membership` for a caller that holds ``np.errstate(all="ignore")`` itself."""
         p, h, k = self.params, self.height, self.kind
         x = np.asarray(x, dtype=np.float64)
-        with np.errstate(all="ignore"):
-            if k == "Triangle":
-                a, b, c = p
-                y = _w(
-                    (x < a) | (x > c),
-                    0.0,
-                    _w(x == b, 1.0, _w(x < b, (x - a) / (b - a), (c - x) / (c - b))),
-                )
-            elif k == "Trapezoid":
-                a, b, c, d = p
-                y = _w(
-                    (x < a) | (x > d),
-                    0.0,
-                    _w((b <= x) & (x <= c), 1.0, _w(x < b, (x - a) / (b - a), (d - x) / (d - c))),
-                )
-            elif k == "Rectangle":
-                y = _w((min(p) <= x) & (x <= max(p)), 1.0, 0.0)
-            elif k == "Ramp":
-                s, e = p
-                if s == e:
-                    y = np.full_like(x, np.nan)
-                elif s < e:
-                    y = _w(x >= e, 1.0, _w(x > s, (x - s) / (e - s), 0.0))
-                else:
-                    y = _w(x <= e, 1.0, _w(x < s, (s - x) / (s - e), 0.0))
-            elif k == "Binary":
-                s, d = p
-                y = _w(((d > s) & (x >= s)) | ((d < s) & (x <= s)), 1.0, 0.0)
-            elif k == "Discrete":
-                y = np.interp(x, p[0::2], p[1::2])
-            elif k == "Arc":
-                s, e = p
-                r = e - s
-                c = s + r
-                inside = ((s > e) & (c <= x) & (x <= s)) | ((s < e) & (s <= x) & (x <= c))
-                beyond = ((s > e) & (x < e)) | ((s < e) & (x > e))
-                y = _w(
-                    inside,
-                    np.sqrt(np.maximum(r * r - (x - c) ** 2, 0.0)) / abs(r),
-                    _w(beyond, 1.0, 0.0),
-                )
-            elif k == "Bell":
-                c, wd, s = p
-                y = 1.0 / (1.0 + np.abs((x - c) / wd) ** (2.0 * s))
-            elif k == "Concave":
-                i, e = p
-                y = _w(
-                    (i <= e) & (x < e),
-                    (e - i) / (2.0 * e - i - x),
-                    _w((i >= e) & (x > e), (i - e) / (i - 2.0 * e + x), 1.0),
-                )
-            elif k == "Cosine":
-                c, wd = p
-                within = (x >= c - 0.5 * wd) & (x <= c + 0.5 * wd)
-                y = _w(within, 0.5 * (1.0 + np.cos(2.0 / wd * np.pi * (x - c))), 0.0)
-            elif k == "Gaussian":
-                m, sd = p
-                y = np.exp(-((x - m) ** 2) / (2.0 * sd * sd))
-            elif k == "GaussianProduct":
-                ma, sa, mb, sb = p
-                ga = _w(x < ma, np.exp(-((x - ma) ** 2) / (2.0 * sa * sa)), 1.0)
-                gb = _w(x > mb, np.exp(-((x - mb) ** 2) / (2.0 * sb * sb)), 1.0)
-                y = ga * gb
-            elif k == "PiShape":
-                bl, tl, tr, br = p
-                y = _sshape(x, bl, tl) * _zshape(x, tr, br)
-            elif k == "SShape":
-                y = _sshape(x, *p)
-            elif k == "ZShape":
-                y = _zshape(x, *p)
-            elif k == "SemiEllipse":
-                s, e = min(p), max(p)
-                r = (e - s) / 2.0
-                c = s + r
-                y = _w((x >= s) & (x <= e), np.sqrt(np.maximum(r * r - (x - c) ** 2, 0.0)) / r, 0.0)
-            elif k == "Sigmoid":
-                y = _sigmoid(x, p[0], p[1])
-            elif k == "SigmoidDifference":
-                left, rising, falling, right = p
-                y = np.abs(_sigmoid(x, left, rising) - _sigmoid(x, right, falling))
-            elif k == "SigmoidProduct":
-                left, rising, falling, right = p
-                y = _sigmoid(x, left, rising) * _sigmoid(x, right, falling)
-            elif k == "Spike":
-                c, wd = p
-                y = np.exp(-np.abs(10.0 / wd * (x - c)))
-            elif k == "Constant":
-                return np.full_like(x, p[0])
-            elif k == "Linear":
-                n = len(inputs)
-                total = np.full_like(x, p[n] if len(p) > n else 0.0)
-                for coefficient, value in zip(p[:n], inputs, strict=True):
-                    total = total + coefficient * value
-                return total
-            elif k == "Function":
-                assert self.expression is not None  # the reader always parses it
-                return np.broadcast_arrays(self.expression({**env, "x": x}), x)[0].astype(
-                    np.float64
-                )
-            else:  # pragma: no cover - the reader refuses unknown kinds
-                raise InputValueError(f"term {self.name!r}: unknown type {k!r}")
+        if k == "Triangle":
+            a, b, c = p
+            y = _w(
+                (x < a) | (x > c),
+                0.0,
+                _w(x == b, 1.0, _w(x < b, (x - a) / (b - a), (c - x) / (c - b))),
+            )
+        elif k == "Trapezoid":
+            a, b, c, d = p
+            y = _w(
+                (x < a) | (x > d),
+                0.0,
+                _w((b <= x) & (x <= c), 1.0, _w(x < b, (x - a) / (b - a), (d - x) / (d - c))),
+            )
+        elif k == "Rectangle":
+            y = _w((min(p) <= x) & (x <= max(p)), 1.0, 0.0)
+        elif k == "Ramp":
+            s, e = p
+            if s == e:
+                y = np.full_like(x, np.nan)
+            elif s < e:
+                y = _w(x >= e, 1.0, _w(x > s, (x - s) / (e - s), 0.0))
+            else:
+                y = _w(x <= e, 1.0, _w(x < s, (s - x) / (s - e), 0.0))
+        elif k == "Binary":
+            s, d = p
+            y = _w(((d > s) & (x >= s)) | ((d < s) & (x <= s)), 1.0, 0.0)
+        elif k == "Discrete":
+            y = np.interp(x, p[0::2], p[1::2])
+        elif k == "Arc":
+            s, e = p
+            r = e - s
+            c = s + r
+            inside = ((s > e) & (c <= x) & (x <= s)) | ((s < e) & (s <= x) & (x <= c))
+            beyond = ((s > e) & (x < e)) | ((s < e) & (x > e))
+            y = _w(
+                inside,
+                np.sqrt(np.maximum(r * r - (x - c) ** 2, 0.0)) / abs(r),
+                _w(beyond, 1.0, 0.0),
+            )
+        elif k == "Bell":
+            c, wd, s = p
+            y = 1.0 / (1.0 + np.abs((x - c) / wd) ** (2.0 * s))
+        elif k == "Concave":
+            i, e = p
+            y = _w(
+                (i <= e) & (x < e),
+                (e - i) / (2.0 * e - i - x),
+                _w((i >= e) & (x > e), (i - e) / (i - 2.0 * e + x), 1.0),
+            )
+        elif k == "Cosine":
+            c, wd = p
+            within = (x >= c - 0.5 * wd) & (x <= c + 0.5 * wd)
+            y = _w(within, 0.5 * (1.0 + np.cos(2.0 / wd * np.pi * (x - c))), 0.0)
+        elif k == "Gaussian":
+            m, sd = p
+            y = np.exp(-((x - m) ** 2) / (2.0 * sd * sd))
+        elif k == "GaussianProduct":
+            ma, sa, mb, sb = p
+            ga = _w(x < ma, np.exp(-((x - ma) ** 2) / (2.0 * sa * sa)), 1.0)
+            gb = _w(x > mb, np.exp(-((x - mb) ** 2) / (2.0 * sb * sb)), 1.0)
+            y = ga * gb
+        elif k == "PiShape":
+            bl, tl, tr, br = p
+            y = _sshape(x, bl, tl) * _zshape(x, tr, br)
+        elif k == "SShape":
+            y = _sshape(x, *p)
+        elif k == "ZShape":
+            y = _zshape(x, *p)
+        elif k == "SemiEllipse":
+            s, e = min(p), max(p)
+            r = (e - s) / 2.0
+            c = s + r
+            y = _w((x >= s) & (x <= e), np.sqrt(np.maximum(r * r - (x - c) ** 2, 0.0)) / r, 0.0)
+        elif k == "Sigmoid":
+            y = _sigmoid(x, p[0], p[1])
+        elif k == "SigmoidDifference":
+            left, rising, falling, right = p
+            y = np.abs(_sigmoid(x, left, rising) - _sigmoid(x, right, falling))
+        elif k == "SigmoidProduct":
+            left, rising, falling, right = p
+            y = _sigmoid(x, left, rising) * _sigmoid(x, right, falling)
+        elif k == "Spike":
+            c, wd = p
+            y = np.exp(-np.abs(10.0 / wd * (x - c)))
+        elif k == "Constant":
+            return np.full_like(x, p[0])
+        elif k == "Linear":
+            n = len(inputs)
+            total = np.full_like(x, p[n] if len(p) > n else 0.0)
+            for coefficient, value in zip(p[:n], inputs, strict=True):
+                total = total + coefficient * value
+            return total
+        elif k == "Function":
+            assert self.expression is not None  # the reader always parses it
+            return np.broadcast_arrays(self.expression({**env, "x": x}), x)[0].astype(np.float64)
+        else:  # pragma: no cover - the reader refuses unknown kinds
+            raise InputValueError(f"term {self.name!r}: unknown type {k!r}")
         return h * y
 
     def tsukamoto(self, w: FloatArray) -> FloatArray:
@@ -553,7 +557,9 @@ class Evaluator:
             if not self.system.inputs[i].enabled:
                 return np.zeros(n)
             term = self._in_terms[i][prop.term]
-            y = np.broadcast_to(ctx.membership(term, ctx.x[i]), (n,)).astype(np.float64)
+            y = ctx.membership(term, ctx.x[i])
+            if y.shape != (n,) or y.dtype != np.float64:
+                y = np.broadcast_to(y, (n,)).astype(np.float64)
         else:
             o = self._outputs[prop.variable]
             if not self.system.outputs[o].enabled:
@@ -633,8 +639,12 @@ class Evaluator:
     # -- evaluation --------------------------------------------------------------------
     def evaluate(self, xs: Sequence[FloatArray]) -> list[FloatArray]:
         """Outputs for inputs ``xs[i]`` of shape ``(n,)`` (already checked and clipped)."""
-        system = self.system
         n = xs[0].shape[0] if xs else 1
+        with np.errstate(all="ignore"):  # once here: the terms' own checks are skipped
+            return self._evaluate(xs, n)
+
+    def _evaluate(self, xs: Sequence[FloatArray], n: int) -> list[FloatArray]:
+        system = self.system
         ctx = _Context(self, list(xs), n)
         for block in system.blocks:
             if block.enabled:
@@ -761,6 +771,8 @@ class Evaluator:
             value = total / weights
             if output.defuzzifier == "WeightedSum":
                 value = value * weights
+        if value.shape == (n,) and value.dtype == np.float64:
+            return value
         return np.broadcast_to(value, (n,)).astype(np.float64)
 
 
@@ -802,7 +814,7 @@ class _Context:
     def membership(self, term: Term, x: FloatArray) -> FloatArray:
         """``term`` at ``x`` (one value per point, or a scalar)."""
         if isinstance(term, FllTerm):
-            return term.membership(x, self.env, self.x)
+            return term.membership_quiet(x, self.env, self.x)  # in Evaluator.evaluate's errstate
         return term(x)
 
     def sampled(self, term: Term, X: FloatArray) -> FloatArray:
@@ -818,7 +830,10 @@ class _Context:
         snorm = SNORMS[output.aggregation] if output.aggregation else np.add
         groups: dict[int, FloatArray] = {}
         for k, d, _ in self.acts[o]:
-            groups[k] = snorm(groups[k], d) if k in groups else np.broadcast_to(d, (self.n,))
+            if k in groups:
+                groups[k] = snorm(groups[k], d)
+            else:
+                groups[k] = d if d.shape == (self.n,) else np.broadcast_to(d, (self.n,))
         return groups
 
 

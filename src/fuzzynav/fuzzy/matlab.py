@@ -259,8 +259,10 @@ class _Reader:
                     # zeros (gaussmf [0.2 0.5 0 0]); fuzzylite's own conversions of them drop
                     # the padding too (a height of 0 would make the term identically 0)
                     del params[len(perm) :]
-                elif fll == "Linear" and len(params) > n_inputs + 1 and not any(
-                    params[n_inputs + 1 :]
+                elif (
+                    fll == "Linear"
+                    and len(params) > n_inputs + 1
+                    and not any(params[n_inputs + 1 :])
                 ):
                     del params[n_inputs + 1 :]
                 if perm is not None and fll != "Constant" and len(params) == len(perm) + 1:

@@ -29,8 +29,8 @@ from typing import Any
 
 import numpy as np
 
-from fuzzynav.outdir import prepare_out_dir
-from fuzzynav.ros.bag import BagError, BagOptions, write_bag
+from fuzzynav.outdir import check_writable, prepare_out_dir
+from fuzzynav.ros.bag import BagOptions, write_bag
 from fuzzynav.ros.record import RecordingPerception
 from fuzzynav.scenarios.model import Scenario
 from fuzzynav.sensors.scan import Scan
@@ -81,15 +81,7 @@ class BagDir:
     def prepare(self) -> None:
         """Create the directory and check that a file can be written there (one line)."""
         prepare_out_dir(self.directory, option="--bag-dir")
-        probe = self.directory / f".fuzzynav-write-test-{os.getpid()}"
-        try:
-            probe.write_bytes(b"")
-            probe.unlink()
-        except OSError as exc:
-            raise BagError(
-                f"--bag-dir {os.fspath(self.directory)!r}: cannot write into the directory: "
-                f"{exc.strerror or exc}"
-            ) from None
+        check_writable(self.directory, option="--bag-dir")
 
     def clean(self) -> None:
         """Remove the temporary directories of bags whose writer was stopped."""
