@@ -268,7 +268,17 @@ class FllTerm(Term):
         """:meth:`membership` for a caller that holds ``np.errstate(all="ignore")`` itself."""
         p, h, k = self.params, self.height, self.kind
         x = np.asarray(x, dtype=np.float64)
-        if k == "Triangle":
+        if k == "Triangle" and p[0] < p[1] < p[2]:
+            # The same numbers as the branches below, with two divisions and a clip: left of
+            # b the rising side is the smaller one, right of b the falling side; outside
+            # [a, c] the smaller one is negative (0 after the clip); NaN stays NaN.
+            a, b, c = p
+            y = np.maximum(np.minimum((x - a) / (b - a), (c - x) / (c - b)), 0.0)
+        elif k == "Trapezoid" and p[0] < p[1] <= p[2] < p[3]:
+            a, b, c, d = p
+            rising, falling = (x - a) / (b - a), (d - x) / (d - c)
+            y = np.maximum(np.minimum(np.minimum(rising, falling), 1.0), 0.0)
+        elif k == "Triangle":
             a, b, c = p
             y = _w(
                 (x < a) | (x > c),
