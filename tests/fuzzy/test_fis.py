@@ -258,9 +258,7 @@ def test_matlab_zero_padding_is_dropped_not_read_as_a_height() -> None:
         (("NumMFs=2\nMF1='lo'", "NumMFs=2\nMF1='x':'trimf',[0 0 1]\nMF1='lo'"), "given twice"),
     ],
 )
-def test_what_fuzzylite_s_fis_cannot_hold_is_one_line(
-    edit: tuple[str, str], expected: str
-) -> None:
+def test_what_fuzzylite_s_fis_cannot_hold_is_one_line(edit: tuple[str, str], expected: str) -> None:
     text = _fis(_TWO, "1 0, 1 (1) : 1").replace(*edit)
     with pytest.raises(FISError, match=r"^f\.fis:\d+:1: ") as info:
         Engine.from_fis(text, source="f.fis")
