@@ -276,8 +276,8 @@ class FllTerm(Term):
             y = np.maximum(np.minimum((x - a) / (b - a), (c - x) / (c - b)), 0.0)
         elif k == "Trapezoid" and p[0] < p[1] <= p[2] < p[3]:
             a, b, c, d = p
-            rising, falling = (x - a) / (b - a), (d - x) / (d - c)
-            y = np.maximum(np.minimum(np.minimum(rising, falling), 1.0), 0.0)
+            up, down = (x - a) / (b - a), (d - x) / (d - c)
+            y = np.maximum(np.minimum(np.minimum(up, down), 1.0), 0.0)
         elif k == "Triangle":
             a, b, c = p
             y = _w(
