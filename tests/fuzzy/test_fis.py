@@ -264,3 +264,13 @@ def test_what_fuzzylite_s_fis_cannot_hold_is_one_line(edit: tuple[str, str], exp
         Engine.from_fis(text, source="f.fis")
     assert expected in str(info.value)
     assert "\n" not in str(info.value)
+
+
+def test_tsukamoto_type_round_trips() -> None:
+    out = "MF1='down':'rampmf',[10 0]\nMF2='up':'rampmf',[0 10]"
+    text = _fis(_TWO, "1 0, 1 (1) : 1\n2 0, 2 (1) : 1", kind="sugeno", out=out)
+    engine = Engine.from_fis(text.replace("Type='sugeno'", "Type='tsukamoto'"))
+    assert "Type='tsukamoto'" in engine.to_fis()
+    assert Engine.from_fis(engine.to_fis()) == engine
+    # a = 4: x = 0.6, y = 0.4; Tsukamoto: down at 0.6 is 4, up at 0.4 is 4
+    assert engine.evaluate_scalar({"a": 4.0, "b": 5.0})["o"] == pytest.approx(4.0, abs=1e-12)

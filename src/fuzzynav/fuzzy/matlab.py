@@ -390,7 +390,7 @@ def _fmt(value: float) -> str:
 
 def engine_to_fis(engine: Engine) -> str:
     """``engine`` as MATLAB ``.fis`` text; a :class:`FISError` names what FIS cannot express."""
-    from fuzzynav.fuzzy.general import INTEGRAL, FllTerm, Prop  # noqa: PLC0415
+    from fuzzynav.fuzzy.general import INTEGRAL, MONOTONIC, FllTerm, Prop  # noqa: PLC0415
 
     system = _system(engine)
 
@@ -415,6 +415,12 @@ def engine_to_fis(engine: Engine) -> str:
     kind = "mamdani" if defuzzifier in INTEGRAL else "sugeno"
     if weighted == "Tsukamoto":
         raise refuse("Tsukamoto outputs")
+    if (
+        kind == "sugeno"
+        and weighted in (None, "", "Automatic")
+        and all(t.fll_name in MONOTONIC for o in outs for t in o.terms)
+    ):
+        kind = "tsukamoto"  # fuzzylite's type; read back as the same automatic defuzzifier
     for iv in system.inputs:
         if not iv.enabled:
             raise refuse(f"the disabled input {iv.name!r}")
@@ -520,9 +526,10 @@ def evaluate_sampled(engine: Engine, values: dict[str, float], samples: int) -> 
     evaluator = Evaluator(system)
     xs = [np.array([float(values[v.name])]) for v in system.inputs]
     ctx = _Context(evaluator, xs, 1)
-    for block in system.blocks:
-        if block.enabled:
-            evaluator._block(block, ctx)
+    with np.errstate(all="ignore"):  # as Evaluator.evaluate holds it for the terms
+        for block in system.blocks:
+            if block.enabled:
+                evaluator._block(block, ctx)
     out: dict[str, float] = {}
     for o, output in enumerate(system.outputs):
         if output.defuzzifier not in INTEGRAL:
