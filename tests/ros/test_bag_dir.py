@@ -107,9 +107,8 @@ def test_bench_writes_one_bag_per_episode(bench_bags: tuple[Path, Path]) -> None
 
 def test_bench_bag_odom_equals_the_episode_alone(bench_bags: tuple[Path, Path]) -> None:
     """The batched bench's bag equals the world simulated on its own, to 1e-9."""
-    from fuzzynav.worlds import generate_world
-
     from fuzzynav.experiments.bench import BenchConfig, world_spec
+    from fuzzynav.worlds import generate_world
 
     world = generate_world(world_spec(BenchConfig(2, 3, ("fuzzy",))), 3, 1)
     alone = fuzzynav.simulate(world.scenario, fuzzynav.make_controller("fuzzy"))
