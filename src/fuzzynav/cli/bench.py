@@ -7,6 +7,7 @@
                    [--perception oracle|sonar|lidar] [--faults SPEC] [--stuck on|off]
                    [--scheduler local:N|tcp://HOST:PORT]
                    [--dynamic K] [--motion mixed|linear|waypoints|crowd]
+                   [--bag-dir DIR [--bag-storage mcap|db3] [--ros-distro NAME]]
 
 Writes ``results.csv``, ``timing.csv``, ``summary.csv``, ``summary.md`` and
 ``success_vs_*.png`` into ``DIR`` (see :mod:`fuzzynav.experiments.bench`), prints the
@@ -21,8 +22,10 @@ chunks on Dask (``local:N`` worker processes, or the scheduler at ``tcp://HOST:P
 ``$DASK_SCHEDULER_ADDRESS`` when the flag is absent; needs ``pip install
 'fuzzynav[dask]'``): the same seed gives the same ``results.csv`` bytes as a local run
 (``docs/scaling.md``). ``--dynamic K`` adds ``K`` moving obstacles to every world
-(:mod:`fuzzynav.worlds.moving`, ``docs/dynamic.md``). Bad input: exit code 2, one line on
-stderr.
+(:mod:`fuzzynav.worlds.moving`, ``docs/dynamic.md``). ``--bag-dir DIR`` also writes every
+episode run now as a ROS 2 bag, ``DIR/world-00012-fuzzy.mcap`` and so on
+(:mod:`fuzzynav.ros.bagdir`; needs ``fuzzynav[ros]``; local workers only); each bag appears
+whole or not at all. Bad input: exit code 2, one line on stderr.
 """
 
 from __future__ import annotations
@@ -37,6 +40,7 @@ from fuzzynav.distributed import parse_scheduler, require_dask, scheduler_from_e
 from fuzzynav.errors import did_you_mean
 from fuzzynav.experiments.bench import BenchConfig, BenchError, run_bench
 from fuzzynav.limits import JOBS, OBSTACLES, WORLDS, format_amount
+from fuzzynav.ros.options import add_bag_dir_options, bag_dir_from_options
 from fuzzynav.sensors.options import add_perception_options, perception_from_options
 
 __all__ = ["Progress", "handle", "register"]
@@ -111,6 +115,7 @@ def register(sub: Any) -> None:
     )
     parser.add_argument("--quiet", action="store_true", help="no progress bar on stderr")
     add_perception_options(parser)
+    add_bag_dir_options(parser)
     parser.set_defaults(handler=handle)
 
 
@@ -147,6 +152,12 @@ def handle(args: argparse.Namespace) -> int:
         parse_scheduler(scheduler)
         require_dask()
     perception = perception_from_options(args)
+    if args.bag_dir is not None and scheduler is not None:
+        raise BenchError(
+            "--bag-dir: expected local workers (--jobs), got --scheduler: a Dask worker "
+            "may not see this machine's directory"
+        )
+    bags = bag_dir_from_options(args)  # None without --bag-dir; no rosbags: one line, exit 2
     faults = getattr(perception, "faults", None)
     config = BenchConfig(
         args.worlds,
@@ -172,6 +183,7 @@ def handle(args: argparse.Namespace) -> int:
             progress=progress,
             plots=not args.no_plots,
             scheduler=scheduler,
+            bags=bags,
         )
     except KeyboardInterrupt:
         progress.close()
@@ -181,6 +193,9 @@ def handle(args: argparse.Namespace) -> int:
             file=sys.stderr,
         )
         return 130
+    finally:
+        if bags is not None:
+            bags.clean()  # a worker stopped mid-bag leaves no partial bag
     progress.close()
     summary = os.path.join(args.out, "summary.md")
     with open(summary, encoding="utf-8") as fh:

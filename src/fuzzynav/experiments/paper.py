@@ -42,7 +42,7 @@ from fuzzynav.experiments.episodes import (
     simulate_task,
     unpack,
 )
-from fuzzynav.outdir import OutputDirError, prepare_out_dir
+from fuzzynav.outdir import check_writable, prepare_out_dir
 
 if TYPE_CHECKING:  # pragma: no cover - typing only
     from fuzzynav.scenarios.model import Scenario
@@ -221,18 +221,6 @@ def worker_count(jobs: int, tasks: int) -> int:
     return max(1, min(jobs, tasks, os.cpu_count() or 1))
 
 
-def _check_writable(out: Path) -> None:
-    """One clean error before any work when ``out`` cannot take a file."""
-    probe = out / ".fuzzynav-write-test"
-    try:
-        probe.write_bytes(b"")
-        probe.unlink()
-    except OSError as exc:
-        raise OutputDirError(
-            f"--out {out}: cannot write into the directory: {exc.strerror or exc}"
-        ) from None
-
-
 def reproduce(
     out: str | os.PathLike[str] = "out/paper",
     *,
@@ -241,6 +229,7 @@ def reproduce(
     perception: str = "oracle",
     faults: str | None = None,
     family: bool | None = None,
+    bags: Any = None,
 ) -> PaperResult:
     """Run the episodes and the robustness family; write every output of SPEC 9 into ``out``.
 
@@ -263,6 +252,8 @@ def reproduce(
         family: run the robustness family and decide the claims (default: with oracle
             perception only, since SPEC 7's claims are about the paper's setting; ``False``:
             the figures and ``summary.csv`` only, no claims).
+        bags: also write each nominal episode as a ROS 2 bag (``--bag-dir``: a
+            :class:`fuzzynav.ros.bagdir.BagDir`, made by the CLI), in its worker.
 
     Returns:
         The runs, the claims' verdicts, the files written and the timings.
@@ -285,7 +276,7 @@ def reproduce(
     say = progress or (lambda _line: None)
     out = Path(out)
     prepare_out_dir(out)
-    _check_writable(out)
+    check_writable(out)
     t0 = time.perf_counter()
     specs = paper_specs(chosen.name, fault_text)
     if family is None:
@@ -304,7 +295,10 @@ def reproduce(
     with executor:
         try:
             sim_end = (
-                _schedule(executor, specs, plan, out, done, files, measures, decided, say=say) - t0
+                _schedule(
+                    executor, specs, plan, out, done, files, measures, decided, say=say, bags=bags
+                )
+                - t0
             )
         except BaseException:
             # Running tasks (a family task takes a minute) are not waited for: Ctrl-C ends
@@ -341,6 +335,7 @@ def _schedule(  # noqa: PLR0917 - the scheduler's whole state, passed once
     decided: list[tuple[ClaimResult, ...]],
     *,
     say: Progress,
+    bags: Any = None,
 ) -> float:
     """Run every episode, family task and figure on ``executor``; fill the containers.
 
@@ -359,7 +354,7 @@ def _schedule(  # noqa: PLR0917 - the scheduler's whole state, passed once
     sim_end = time.perf_counter()
     pending: dict[cf.Future[Any], str] = {}
     for spec in specs:
-        pending[executor.submit(simulate_task, spec)] = "sim"
+        pending[executor.submit(simulate_task, spec, bags)] = "sim"
     for key, kind, payload, path in _static_figures(out):
         submitted.add(key)
         pending[executor.submit(_figure_task, kind, payload, path)] = "fig"
