@@ -3,15 +3,23 @@
 One rule for all of them: a directory that exists is written into and nothing in it is ever
 deleted; a missing one is created with its parents; a path that names a file, or that cannot
 be created, is a one-line :class:`OutputDirError` (exit code 2 on the command line).
+Files that a resume reads back are written with :func:`write_atomic` (all or nothing).
 """
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 from fuzzynav.errors import FuzzynavError
 
-__all__ = ["OutputDirError", "first_missing", "prepare_out_dir", "remove_empty"]
+__all__ = [
+    "OutputDirError",
+    "first_missing",
+    "prepare_out_dir",
+    "remove_empty",
+    "write_atomic",
+]
 
 
 class OutputDirError(FuzzynavError, OSError):
@@ -67,3 +75,17 @@ def remove_empty(out: str | Path, created: Path | None) -> None:
         if path in (created, path.parent):
             return
         path = path.parent
+
+
+def write_atomic(path: Path, data: str | bytes) -> None:
+    """Write ``data`` (text as UTF-8, no newline translation) to ``path`` all or nothing.
+
+    It goes to ``path`` + ``.tmp``, is flushed and ``fsync``-ed, then renamed over ``path``:
+    an interruption at any point leaves the old file or the new one, never half of one.
+    """
+    tmp = path.with_name(path.name + ".tmp")
+    with tmp.open("wb") as fh:
+        fh.write(data.encode("utf-8") if isinstance(data, str) else data)
+        fh.flush()
+        os.fsync(fh.fileno())
+    tmp.replace(path)

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import sys
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -35,6 +36,8 @@ def _bytes(out: Path) -> dict[str, bytes]:
 
 
 def test_a_tiny_run_is_deterministic_and_resumes_to_the_same_bytes(tmp_path: Path) -> None:
+    from fuzzynav.tune.run import TuneError
+
     a, b = tmp_path / "a", tmp_path / "b"
     assert run_tune(TINY, a)
     assert not run_tune(TINY, b, max_generations=1)  # interrupted after one generation
@@ -49,6 +52,18 @@ def test_a_tiny_run_is_deterministic_and_resumes_to_the_same_bytes(tmp_path: Pat
     assert run_tune(TINY, c, jobs=2)
     assert _bytes(a) == _bytes(c)
 
+    # the search does not depend on the budget: a finished 1-generation run extended to 2
+    # (--resume --generations 2) has the bytes of the 2-generation run; it cannot shrink
+    d, one = tmp_path / "d", replace(TINY, generations=1)
+    assert run_tune(one, d)
+    assert run_tune(TINY, d, resume=True)
+    assert _bytes(a) == _bytes(d)
+    with pytest.raises(TuneError, match="2 generations done already"):
+        run_tune(one, d, resume=True)
+    # other reference controllers change only the held-out report: accepted, nothing rerun
+    assert run_tune(replace(TINY, references=("apf",)), d, resume=True)
+    assert (d / "history.csv").read_bytes() == (a / "history.csv").read_bytes()
+
 
 def test_a_run_refuses_another_config_and_a_second_start(tmp_path: Path) -> None:
     from fuzzynav.tune.run import TuneError
@@ -61,10 +76,10 @@ def test_a_run_refuses_another_config_and_a_second_start(tmp_path: Path) -> None
         run_tune(other, tmp_path, resume=True)
 
 
-def test_the_objective_equals_direct_runs_of_the_written_fll_files(
-    tmp_path: Path, capsys: pytest.CaptureFixture[str]
-) -> None:
-    out = tmp_path / "tune"
+@pytest.fixture(scope="module")
+def cli_run(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """A tiny ``fuzzynav tune`` run from the command line (its output directory)."""
+    out = tmp_path_factory.mktemp("cli") / "tune"
     argv = [
         "tune",
         "--train-worlds",
@@ -83,6 +98,13 @@ def test_the_objective_equals_direct_runs_of_the_written_fll_files(
         str(out),
     ]
     assert main(argv) == 0
+    return out
+
+
+def test_the_objective_equals_direct_runs_of_the_written_fll_files(
+    cli_run: Path, tmp_path: Path
+) -> None:
+    out = cli_run
     history = (out / "history.csv").read_text().splitlines()[1:]
     best = max(history, key=lambda r: float(r.split(",")[2]))
     best_value, best_spl = float(best.split(",")[2]), float(best.split(",")[3])
@@ -143,3 +165,34 @@ def test_bad_tune_input_is_one_line_and_exit_2(
     assert code == 2
     assert "pip install 'fuzzynav[tune]'" in err
     assert len(err.strip().splitlines()) == 1
+
+
+def test_the_tuned_fll_files_load_in_fuzzylite_and_give_fuzzynavs_outputs(
+    cli_run: Path, fuzzylite_python: str
+) -> None:
+    """fuzzylite reads the written files as they are and computes what fuzzynav computes."""
+    from fuzzynav.fuzzy import Engine
+    from fuzzynav.fuzzy.systems import system_text
+    from tests.fuzzy.test_fuzzylite_interop import _fuzzylite, _tolerance
+
+    grids = {
+        "go_to_target": np.meshgrid(np.linspace(-0.1, 0.7, 9), np.linspace(-3.6, 3.6, 13)),
+        "avoid_obstacle": np.meshgrid(np.linspace(-0.2, 1.8, 9), np.linspace(-3.6, 3.6, 13)),
+    }
+    for name, (a, b) in grids.items():
+        text = (cli_run / f"best_{name}.fll").read_text()
+        assert text != system_text(name)[0]  # the search moved the sets
+        engine = Engine.from_fll(text)
+        inputs = {v.name: x.ravel() for v, x in zip(engine.inputs, (a, b), strict=True)}
+        reply = _fuzzylite(fuzzylite_python, text, inputs, None)
+        ours = engine.evaluate(inputs)
+        for output in engine.outputs:
+            area = np.asarray(reply["areas"][output.name])
+            theirs = np.asarray(reply["outputs"][output.name])
+            mine = np.asarray(ours[output.name]).ravel()
+            fired = area > 0
+            assert fired.sum() > len(fired) // 2
+            assert np.all(mine[~fired] == output.default)
+            assert np.all(theirs[~fired] == output.default)
+            tol = _tolerance(engine, output, area[fired], output.resolution)
+            assert np.all(np.abs(mine[fired] - theirs[fired]) <= tol), name

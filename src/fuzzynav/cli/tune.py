@@ -4,7 +4,8 @@
 
     fuzzynav tune --controller fuzzy --train-seed 1000 --train-worlds 200 --test-seed 0
                   --test-worlds 1000 --generations G --popsize P --out DIR
-                  [--jobs J] [--resume] [--objective spl|success] [--collision-weight W]
+                  [--jobs J | --scheduler local:N|tcp://HOST:PORT] [--resume]
+                  [--objective spl|success] [--collision-weight W]
                   [--speed-law slow|pause] [--sigma0 S] [--seed S] [--asymmetric]
                   [--reference spf,apf] [--no-plots]
 
@@ -12,6 +13,8 @@ Writes ``tune.json``, ``history.csv``, ``state.pickle`` (after every generation)
 ``best_go_to_target.fll``, ``best_avoid_obstacle.fll``, ``heldout.csv``,
 ``learning_curve.png``, ``memberships.png`` and ``report.md`` into ``DIR`` (see
 :mod:`fuzzynav.tune`). Needs the optional package ``cma`` (``pip install 'fuzzynav[tune]'``).
+``--scheduler`` (or ``$DASK_SCHEDULER_ADDRESS``) runs the candidates and the held-out chunks
+on Dask instead of ``--jobs`` processes (``fuzzynav[dask]``); the files are the same bytes.
 Ctrl-C stops it (exit code 130) keeping every finished generation; ``--resume`` goes on.
 """
 
@@ -55,6 +58,12 @@ def register(sub: Any) -> None:
     )
     p.add_argument("--out", default="out/tune", metavar="DIR", help="(out/tune)")
     p.add_argument("--jobs", type=int, metavar="J", help="worker processes (all cores)")
+    p.add_argument(
+        "--scheduler",
+        metavar="ADDR",
+        help="run on Dask: local:N workers, or a scheduler at tcp://HOST:PORT "
+        "(default $DASK_SCHEDULER_ADDRESS; needs fuzzynav[dask])",
+    )
     p.add_argument("--resume", action="store_true", help="finish the run in DIR")
     p.add_argument("--no-plots", action="store_true", help="skip the figures")
     p.set_defaults(handler=handle)
@@ -63,6 +72,7 @@ def register(sub: Any) -> None:
 def handle(args: argparse.Namespace) -> int:
     """Run the tuning of ``args``; 0 when complete, 130 when interrupted."""
     from fuzzynav.controllers.registry import make_controller  # noqa: PLC0415
+    from fuzzynav.distributed import parse_scheduler, require_dask, scheduler_from_env  # noqa: PLC0415
     from fuzzynav.tune.report import finish_tune, heldout_table  # noqa: PLC0415
     from fuzzynav.tune.run import TuneConfig, TuneError, run_tune  # noqa: PLC0415
 
@@ -93,6 +103,10 @@ def handle(args: argparse.Namespace) -> int:
     jobs = (os.cpu_count() or 1) if args.jobs is None else args.jobs
     if jobs < 1:
         raise TuneError(f"tune: --jobs: expected an integer >= 1, got {jobs}")
+    scheduler = scheduler_from_env(args.scheduler)
+    if scheduler is not None:
+        parse_scheduler(scheduler)
+        require_dask()
     tic = time.perf_counter()
 
     def progress(generation: int, total: int, best: float) -> None:
@@ -104,10 +118,19 @@ def handle(args: argparse.Namespace) -> int:
         )
 
     try:
-        run_tune(config, args.out, jobs=jobs, resume=args.resume, progress=progress)
+        run_tune(
+            config,
+            args.out,
+            jobs=jobs,
+            scheduler=scheduler,
+            resume=args.resume,
+            progress=progress,
+        )
         results = finish_tune(
             config,
             args.out,
+            jobs=jobs,
+            scheduler=scheduler,
             plots=not args.no_plots,
             progress=lambda line: print(f"tune: {line}", file=sys.stderr, flush=True),
         )

@@ -51,7 +51,6 @@ from __future__ import annotations
 
 import hashlib
 import json
-import os
 import sys
 from collections.abc import Callable, Sequence
 from dataclasses import asdict, dataclass
@@ -67,7 +66,7 @@ from fuzzynav.experiments.bench_summary import (
     summary_csv,
     summary_markdown,
 )
-from fuzzynav.outdir import prepare_out_dir
+from fuzzynav.outdir import prepare_out_dir, write_atomic
 from fuzzynav.worlds.difficulty import DIFFICULTY_COLUMNS
 
 __all__ = [
@@ -209,14 +208,7 @@ def _row(config: BenchConfig, world: Any, controller: str, metrics: Any, l_opt: 
     return [format_value(v) for v in values]
 
 
-def _write_atomic(path: Path, text: str) -> None:
-    """Write ``text`` to ``path`` via a temporary file, fsync and rename (all or nothing)."""
-    tmp = path.with_name(path.name + ".tmp")
-    with tmp.open("w", encoding="utf-8", newline="") as fh:
-        fh.write(text)
-        fh.flush()
-        os.fsync(fh.fileno())
-    tmp.replace(path)
+_write_atomic = write_atomic  # via a temporary file, fsync and rename (all or nothing)
 
 
 def _part(out: Path, chunk: int, controller: str, timing: bool = False) -> Path:

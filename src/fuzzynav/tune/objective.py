@@ -71,12 +71,12 @@ class Evaluation:
         return gain - self.collision_weight * self.rate("collision")
 
 
-def make_worlds(seed: int, count: int, obstacles: int | None = None) -> list[Any]:
-    """Worlds ``0 .. count-1`` of ``seed`` from the bench's generator (SPEC 11)."""
+def make_worlds(seed: int, count: int, obstacles: int | None = None, start: int = 0) -> list[Any]:
+    """Worlds ``start .. start+count-1`` of ``seed`` from the bench's generator (SPEC 11)."""
     from fuzzynav.worlds import WorldSpec, generate_world  # noqa: PLC0415
 
     spec = WorldSpec() if obstacles is None else WorldSpec(n_min=obstacles, n_max=obstacles)
-    return [generate_world(spec, seed, i) for i in range(count)]
+    return [generate_world(spec, seed, i) for i in range(start, start + count)]
 
 
 def make_fuzzy(systems: Sequence[str] | None, params: dict[str, object] | None = None) -> Any:

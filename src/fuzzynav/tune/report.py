@@ -6,22 +6,91 @@ then are the held-out worlds (``test_seed``) generated and run, with the paper's
 the tuned ones and the reference controllers: nothing the search did saw them.
 ``heldout.csv`` holds one row per (controller, world); ``report.md`` the table with 95 %
 Wilson intervals.
+
+The held-out worlds are cut into chunks of :data:`HELDOUT_CHUNK` consecutive worlds; a task
+is one chunk, on which every controller runs in one batched simulation. Tasks run in
+``jobs`` processes or on a Dask ``scheduler``, and their results are put back in world
+order here, so ``heldout.csv`` does not depend on either.
 """
 
 from __future__ import annotations
 
+import concurrent.futures as cf
 import math
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+from fuzzynav.outdir import write_atomic
 from fuzzynav.tune.objective import EpisodeResult, make_fuzzy, make_worlds, run_episodes
-from fuzzynav.tune.run import TuneConfig, _write_atomic, best_candidate, space_for
+from fuzzynav.tune.run import TuneConfig, _from_json, best_candidate, space_for
 
-__all__ = ["HELDOUT_COLUMNS", "finish_tune", "heldout_table"]
+__all__ = ["HELDOUT_CHUNK", "HELDOUT_COLUMNS", "finish_tune", "heldout_table"]
 
 HELDOUT_COLUMNS = ("controller", "world", "outcome", "path_length", "shortest_path", "spl")
+HELDOUT_CHUNK = 100  # held-out worlds per task (fixed: the bytes do not depend on jobs)
 PAPER, TUNED = "fuzzy (paper's sets)", "fuzzy (tuned sets)"
+
+Chunk = dict[str, tuple[EpisodeResult, ...]]
+
+
+def _controllers(config: TuneConfig, best: tuple[str, ...]) -> dict[str, Any]:
+    from fuzzynav.controllers.registry import make_controller  # noqa: PLC0415
+
+    controllers: dict[str, Any] = {
+        PAPER: make_fuzzy(None, config.params),
+        TUNED: make_fuzzy(best, config.params),
+    }
+    for name in config.references:
+        controllers[name] = make_controller(name)
+    return controllers
+
+
+def _heldout_chunk(config_json: str, best: tuple[str, ...], start: int, count: int) -> Chunk:
+    """Every controller on held-out worlds ``start .. start+count-1`` (one task)."""
+    config = _from_json(config_json)
+    worlds = make_worlds(config.test_seed, count, config.obstacles, start)
+    return {name: run_episodes(c, worlds) for name, c in _controllers(config, best).items()}
+
+
+def _run_heldout(
+    config: TuneConfig,
+    best: tuple[str, ...],
+    jobs: int,
+    scheduler: str | None,
+    say: Callable[[str], None],
+) -> dict[str, tuple[EpisodeResult, ...]]:
+    """The held-out episodes per controller, in world order, however the tasks ran."""
+    config_json = config.to_json()
+    tasks = [
+        (config_json, best, start, min(HELDOUT_CHUNK, config.test_worlds - start))
+        for start in range(0, config.test_worlds, HELDOUT_CHUNK)
+    ]
+    chunks: dict[int, Chunk] = {}
+
+    def store(task: tuple[Any, ...], result: Chunk) -> None:
+        chunks[task[2]] = result
+        say(f"held-out: {len(chunks)}/{len(tasks)} chunks of {HELDOUT_CHUNK} worlds")
+
+    if scheduler is not None:
+        from fuzzynav.distributed import run_tasks  # noqa: PLC0415
+
+        run_tasks(scheduler, _heldout_chunk, tasks, store)
+    elif jobs > 1 and len(tasks) > 1:
+        with cf.ProcessPoolExecutor(max_workers=min(jobs, len(tasks))) as pool:
+            futures = {pool.submit(_heldout_chunk, *task): task for task in tasks}
+            try:
+                for future in cf.as_completed(futures):
+                    store(futures[future], future.result())
+            except BaseException:
+                for future in futures:
+                    future.cancel()
+                raise
+    else:
+        for task in tasks:
+            store(task, _heldout_chunk(*task))
+    names = list(chunks[0])
+    return {name: tuple(e for _, c in sorted(chunks.items()) for e in c[name]) for name in names}
 
 
 def _rows(name: str, episodes: tuple[EpisodeResult, ...]) -> list[str]:
@@ -56,34 +125,28 @@ def finish_tune(
     *,
     plots: bool = True,
     progress: Callable[[str], None] | None = None,
+    jobs: int = 1,
+    scheduler: str | None = None,
 ) -> dict[str, tuple[EpisodeResult, ...]]:
-    """Write the best systems, run the held-out worlds, write the figures and the report."""
-    from fuzzynav.controllers.registry import make_controller  # noqa: PLC0415
+    """Write the best systems, run the held-out worlds, write the figures and the report.
+
+    The held-out tasks run in ``jobs`` processes, or on the Dask ``scheduler`` when given.
+    """
     from fuzzynav.fuzzy.systems import system_text  # noqa: PLC0415
 
     out = Path(out)
     space = space_for(config)
     generation, candidate, value, z = best_candidate(out, space)
     best = space.systems(z)
-    _write_atomic(out / "best_go_to_target.fll", best[0].encode())
-    _write_atomic(out / "best_avoid_obstacle.fll", best[1].encode())
+    write_atomic(out / "best_go_to_target.fll", best[0].encode())
+    write_atomic(out / "best_avoid_obstacle.fll", best[1].encode())
     say = progress or (lambda _: None)
     say(f"held-out worlds: {config.test_worlds} of seed {config.test_seed}")
-    worlds = make_worlds(config.test_seed, config.test_worlds, config.obstacles)
-    controllers: dict[str, Any] = {
-        PAPER: make_fuzzy(None, config.params),
-        TUNED: make_fuzzy(best, config.params),
-    }
-    for name in config.references:
-        controllers[name] = make_controller(name)
-    results: dict[str, tuple[EpisodeResult, ...]] = {}
-    for name, controller in controllers.items():
-        say(f"held-out: {name}")
-        results[name] = run_episodes(controller, worlds)
+    results = _run_heldout(config, tuple(best), jobs, scheduler, say)
     rows = [",".join(HELDOUT_COLUMNS) + "\n"]
     for name, episodes in results.items():
         rows += _rows(name, episodes)
-    _write_atomic(out / "heldout.csv", "".join(rows).encode())
+    write_atomic(out / "heldout.csv", "".join(rows).encode())
     figures = []
     if plots:
         from fuzzynav.fuzzy import Engine  # noqa: PLC0415
@@ -97,7 +160,7 @@ def finish_tune(
         )
         save_figure(plot_tuned_memberships(before, after), out / "memberships.png")
         figures = ["learning_curve.png", "memberships.png"]
-    _write_atomic(
+    write_atomic(
         out / "report.md",
         _report(config, space, (generation, candidate, value), results, figures).encode(),
     )

@@ -5,7 +5,10 @@ maps them to FLL systems (:class:`~fuzzynav.tune.space.SearchSpace`), evaluates 
 the same training worlds (:func:`~fuzzynav.tune.objective.evaluate`), and tells CMA-ES
 ``-value`` (it minimises). After every generation the directory holds:
 
-* ``tune.json``: the configuration (a resume must match it);
+* ``tune.json``: the configuration (a resume must match it, except ``generations`` and
+  ``references``: the search depends on neither, so ``--resume --generations G`` extends or
+  ends a run at ``G`` generations with the bytes of a run started with ``G``, and
+  ``--reference`` changes only the held-out report);
 * ``history.csv``: one row per candidate evaluated so far (generation, candidate, the
   objective, its parts, ``z``);
 * ``state.pickle``: CMA-ES's state and its random generator, written after
@@ -17,8 +20,10 @@ leaves a consistent pair. The normal draws come from a
 numpy's global generator, so a resumed run draws exactly what an uninterrupted one draws.
 
 Candidates of a generation are evaluated in ``jobs`` worker processes (each builds the
-training worlds once); the order of results is the order of candidates, so the bytes do not
-depend on ``jobs``.
+training worlds once), or as tasks on a Dask ``scheduler`` (:mod:`fuzzynav.distributed`:
+``local:N`` or ``tcp://HOST:PORT``; a worker builds the worlds at its first task). Results
+come back to this process in the order of the candidates, which alone writes the files, so
+the bytes depend neither on ``jobs`` nor on the scheduler.
 """
 
 from __future__ import annotations
@@ -28,18 +33,25 @@ import json
 import os
 import pickle
 from collections.abc import Callable, Sequence
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from fuzzynav.errors import FuzzynavError, InputValueError
-from fuzzynav.outdir import prepare_out_dir
+from fuzzynav.outdir import prepare_out_dir, write_atomic
 from fuzzynav.tune.objective import OBJECTIVES, Evaluation, evaluate, make_worlds
 from fuzzynav.tune.space import SearchSpace
 
-__all__ = ["HISTORY_COLUMNS", "TuneConfig", "TuneError", "run_tune", "space_for"]
+__all__ = [
+    "HISTORY_COLUMNS",
+    "TuneConfig",
+    "TuneError",
+    "evaluate_on_scheduler",
+    "run_tune",
+    "space_for",
+]
 
 HISTORY_COLUMNS = (
     "generation",
@@ -178,35 +190,54 @@ def _strategy(config: TuneConfig, space: SearchSpace) -> Any:
     return cma.CMAEvolutionStrategy(space.start(), config.sigma0, options)
 
 
-def _write_atomic(path: Path, data: bytes) -> None:
-    tmp = path.with_name(path.name + ".tmp")
-    with tmp.open("wb") as fh:
-        fh.write(data)
-        fh.flush()
-        os.fsync(fh.fileno())
-    tmp.replace(path)
+# Worker-process state: the training worlds of the last configuration, built once per
+# process (by the pool's initializer, or at a Dask worker's first task), keyed by what they
+# depend on so that a worker serving another run builds its own.
+_WORLDS: dict[tuple[int, int, int | None], list[Any]] = {}
 
 
-# Worker-process state: the training worlds, built once per process by the initializer.
-_WORLDS: list[Any] = []
+def _worlds(config: TuneConfig) -> list[Any]:
+    key = (config.train_seed, config.train_worlds, config.obstacles)
+    if key not in _WORLDS:
+        _WORLDS.clear()
+        _WORLDS[key] = make_worlds(*key)
+    return _WORLDS[key]
 
 
 def _init_worker(config_json: str) -> None:
-    config = _from_json(config_json)
-    _WORLDS[:] = make_worlds(config.train_seed, config.train_worlds, config.obstacles)
+    _worlds(_from_json(config_json))
 
 
 def _evaluate_task(config_json: str, systems: tuple[str, ...]) -> Evaluation:
     config = _from_json(config_json)
-    if not _WORLDS:
-        _init_worker(config_json)
     return evaluate(
         systems,
-        _WORLDS,
+        _worlds(config),
         objective=config.objective,
         collision_weight=config.collision_weight,
         params=config.params,
     )
+
+
+def _evaluate_at(k: int, config_json: str, systems: tuple[str, ...]) -> Evaluation:
+    """:func:`_evaluate_task` of candidate ``k`` (a Dask task; ``k`` orders the results)."""
+    return _evaluate_task(config_json, systems)
+
+
+def evaluate_on_scheduler(
+    scheduler: str, config_json: str, systems: Sequence[tuple[str, ...]]
+) -> list[Evaluation]:
+    """Every candidate of ``systems`` as a task on the Dask ``scheduler``, in order."""
+    from fuzzynav.distributed import run_tasks  # noqa: PLC0415
+
+    results: dict[int, Evaluation] = {}
+
+    def store(task: tuple[Any, ...], result: Evaluation) -> None:
+        results[task[0]] = result
+
+    tasks = [(k, config_json, s) for k, s in enumerate(systems)]
+    run_tasks(scheduler, _evaluate_at, tasks, store)
+    return [results[k] for k in range(len(systems))]
 
 
 def _from_json(text: str) -> TuneConfig:
@@ -239,7 +270,7 @@ def _load(out: Path, config: TuneConfig, resume: bool) -> tuple[Any, int, list[s
         stored = _from_json(state.read_text(encoding="utf-8"))
     except (OSError, ValueError, TypeError, KeyError) as exc:
         raise TuneError(f"{state}: expected a tuning configuration, got {exc}") from None
-    if stored != config:
+    if replace(stored, generations=config.generations, references=config.references) != config:
         mine, theirs = asdict(config), asdict(stored)
         key = next(k for k in mine if mine[k] != theirs[k])
         raise TuneError(
@@ -255,6 +286,11 @@ def _load(out: Path, config: TuneConfig, resume: bool) -> tuple[Any, int, list[s
         raise TuneError(
             f"{pickled}: expected a saved CMA-ES state, got {type(exc).__name__}"
         ) from None
+    if done > config.generations:
+        raise TuneError(
+            f"--resume: --generations {config.generations}: the run in {out} has {done} "
+            "generations done already; give at least that many"
+        )
     lines = (out / "history.csv").read_text(encoding="utf-8").splitlines(keepends=True)[1:]
     rows = [r for r in lines if int(r.split(",", 1)[0]) < done]
     return strategy, done, rows
@@ -265,21 +301,23 @@ def run_tune(
     out: str | Path,
     *,
     jobs: int = 1,
+    scheduler: str | None = None,
     resume: bool = False,
     progress: Callable[[int, int, float], None] | None = None,
     max_generations: int | None = None,
 ) -> bool:
     """Run (or resume) the search into ``out``; True when all generations are done.
 
-    ``progress(generation, generations, best value so far)`` is called after each
-    generation. ``max_generations`` stops early (a deliberate partial run, for tests).
+    Candidates run in ``jobs`` processes, or on the Dask ``scheduler`` when given (then
+    ``jobs`` is not used). ``progress(generation, generations, best value so far)`` is
+    called after each generation. ``max_generations`` stops early (a deliberate partial
+    run, for tests).
     """
     out = Path(out)
     space = space_for(config)
     loaded = _load(out, config, resume)
     prepare_out_dir(out)
-    if not (out / "tune.json").exists():
-        _write_atomic(out / "tune.json", config.to_json().encode())
+    write_atomic(out / "tune.json", config.to_json().encode())  # a resume may change G
     rows: list[str]
     if loaded is None:
         strategy, done, rows = _strategy(config, space), 0, []
@@ -293,19 +331,21 @@ def run_tune(
         else min(config.generations, done + max_generations)
     )
     executor: cf.Executor | None = None
-    if jobs > 1:
+    if scheduler is None and jobs > 1:
         executor = cf.ProcessPoolExecutor(
             max_workers=min(jobs, config.popsize, os.cpu_count() or 1),
             initializer=_init_worker,
             initargs=(config_json,),
         )
-    else:
+    elif scheduler is None:
         _init_worker(config_json)
     try:
         for generation in range(done, stop):
             candidates = strategy.ask()
             systems = [space.systems(np.asarray(z)) for z in candidates]
-            if executor is None:
+            if scheduler is not None:
+                results = evaluate_on_scheduler(scheduler, config_json, systems)
+            elif executor is None:
                 results = [_evaluate_task(config_json, s) for s in systems]
             else:
                 results = list(executor.map(_evaluate_task, [config_json] * len(systems), systems))
@@ -314,8 +354,8 @@ def run_tune(
                 _row(generation, k, r, z)
                 for k, (r, z) in enumerate(zip(results, candidates, strict=True))
             ]
-            _write_atomic(out / "history.csv", (header + "".join(rows)).encode())
-            _write_atomic(out / "state.pickle", pickle.dumps((strategy, generation + 1)))
+            write_atomic(out / "history.csv", (header + "".join(rows)).encode())
+            write_atomic(out / "state.pickle", pickle.dumps((strategy, generation + 1)))
             if progress is not None:
                 progress(
                     generation + 1, config.generations, max(float(r.split(",")[2]) for r in rows)
