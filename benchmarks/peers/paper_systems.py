@@ -144,8 +144,9 @@ AVOID_OBSTACLE = System(
             "phi_o",
             (-_PI, _PI),
             (
-                Term("Right", "trapmf", (-_PI - 1.0, -_PI, -0.1, 0.0)),
-                Term("Left", "trapmf", (-0.1, 0.0, _PI, _PI + 1.0)),
+                # SPEC 4 version 2: the mirror-image sets of the packaged avoid_obstacle.fll
+                Term("Right", "trapmf", (-_PI - 1.0, -_PI, -0.05, 0.05)),
+                Term("Left", "trapmf", (-0.05, 0.05, _PI, _PI + 1.0)),
             ),
         ),
     ),

@@ -201,14 +201,20 @@ def defuzzify(X: np.ndarray, F: np.ndarray, kind: str, default: float) -> float:
         moment = ((x1 - x0) * (x0 * (2 * f0 + f1) + x1 * (f0 + 2 * f1)) / 6).sum()
         return float(moment / total)
     if kind == "bisector":
+        # The bisector does not change when F is scaled: scale it to a maximum of 1 so that
+        # f0 * f0 below cannot underflow (degrees of 1e-178 occur with Gaussian tails).
+        scale = float(F.max())
+        F, areas, total = F / scale, areas / scale, total / scale
         cumulative = np.cumsum(areas)
         i = int(np.searchsorted(cumulative, total / 2))
         need = total / 2 - (cumulative[i - 1] if i else 0.0)
         x0, w, f0, f1 = X[i], X[i + 1] - X[i], F[i], F[i + 1]
         slope = (f1 - f0) / w
-        if abs(slope) < 1e-300:
-            return float(x0 + need / f0)
-        return float(x0 + (-f0 + math.sqrt(max(f0 * f0 + 2 * slope * need, 0.0))) / slope)
+        # The root of f0 u + slope u^2 / 2 = need in [0, w], in the form without cancellation.
+        root = math.sqrt(max(f0 * f0 + 2 * slope * need, 0.0))
+        if f0 + root <= 0.0:
+            return float(x0)
+        return float(x0 + 2 * need / (f0 + root))
     top = F.max()
     if top <= 0:
         return default
