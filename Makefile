@@ -45,7 +45,7 @@ SB3STAMP := $(SB3VENV)/.installed
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
-	$(BIN)/python $(PIP) -e '.[test,dask,gym,tune]'
+	$(BIN)/python $(PIP) -e '.[test,dask,gym,tune,fast]'
 	touch $(STAMP)
 
 $(FLSTAMP):

@@ -341,3 +341,20 @@ def test_experiments_has_no_import_cycle() -> None:
         deps.discard("fuzzynav.experiments")
     assert "fuzzynav.experiments.episodes" in graph
     assert not _cycle(graph), " -> ".join(_cycle(graph))
+
+
+def test_only_fuzzynav_fast_imports_numba() -> None:
+    """numba is the optional extra ``fast``: only ``fuzzynav/fast/`` names it, and importing
+    every other module (the switch :mod:`fuzzynav.kernels` included) loads neither."""
+    offenders = [
+        path.relative_to(SRC).as_posix()
+        for path in _source_files()
+        if path.relative_to(SRC).parts[0] != "fast"
+        and any(n.split(".")[0] in ("numba", "llvmlite") for n in _imported_names(path))
+    ]
+    assert offenders == []
+    modules = [m for m in _modules_on_disk("fuzzynav") if not m.startswith("fuzzynav.fast")]
+    loaded = _modules_after_import(*modules)
+    assert "fuzzynav.kernels" in loaded
+    assert not _under(loaded, "numba")
+    assert not _under(loaded, "fuzzynav.fast")
