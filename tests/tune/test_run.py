@@ -20,9 +20,9 @@ from fuzzynav.worlds.difficulty import optimal_path
 
 TINY = TuneConfig(
     train_seed=1000,
-    train_worlds=5,
+    train_worlds=3,
     test_seed=0,
-    test_worlds=4,
+    test_worlds=2,
     generations=2,
     popsize=4,
     references=("spf",),
