@@ -13,7 +13,9 @@ import importlib
 __all__ = ["install"]
 
 #: The submodules of twins, each with a ``register()``.
-AREAS: tuple[str, ...] = ()
+AREAS: tuple[str, ...] = (
+    "rays",  # fuzzynav.fast.rays: the batched sensor perception
+)
 
 
 def install() -> None:

@@ -22,6 +22,11 @@ and each row's ranges below ``reach`` are those of
 does not depend on the batch. The projection ``p`` is written out as
 ``u_x c_x + u_y c_y`` (the single path's matrix product may round it differently in the
 last bit: the tests bound the difference by 1e-12 m).
+
+With ``fuzzynav.kernels.use("numba")`` :func:`batch_ray_ranges` runs the compiled twin
+``fuzzynav.fast.rays.batch_ray_ranges`` (the same triples and the same arithmetic in one
+loop: equal bit for bit, tested in ``tests/fast/test_rays.py``);
+:func:`batch_ray_ranges_numpy` is always the numpy path.
 """
 
 from __future__ import annotations
@@ -31,7 +36,14 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["batch_ray_ranges", "batch_ray_ranges_dense"]
+from fuzzynav import kernels
+
+__all__ = [
+    "batch_ray_ranges",
+    "batch_ray_ranges_dense",
+    "batch_ray_ranges_numpy",
+    "beam_order",
+]
 
 FloatArray = NDArray[np.float64]
 BoolArray = NDArray[np.bool_]
@@ -56,6 +68,13 @@ def _pairs(
         keep = mask & (np.hypot(cx, cy) - radius <= reach + _MARGIN)
     pair_row, pair_col = np.nonzero(keep)
     return pair_row, pair_col, h_all
+
+
+def beam_order(directions: FloatArray) -> tuple[IntArray, FloatArray]:
+    """The rays sorted by angle: their indices and sorted angles [rad]."""
+    beam_angle = np.arctan2(directions[:, 1], directions[:, 0])
+    order = np.argsort(beam_angle, kind="stable")
+    return order, beam_angle[order]
 
 
 def batch_ray_ranges_dense(  # noqa: PLR0917  # the rays, the circles of every row
@@ -112,6 +131,19 @@ def batch_ray_ranges(  # noqa: PLR0917  # the rays, the circles of every row
     Returns:
         Shape ``(rows, M)``: ``inf`` for a miss, 0 from inside a circle.
     """
+    impl = kernels.lookup("rays.batch_ray_ranges", batch_ray_ranges_numpy)
+    return impl(directions, cx, cy, radius, mask, reach)
+
+
+def batch_ray_ranges_numpy(  # noqa: PLR0917  # the rays, the circles of every row
+    directions: FloatArray,
+    cx: FloatArray,
+    cy: FloatArray,
+    radius: FloatArray,
+    mask: BoolArray,
+    reach: float = math.inf,
+) -> FloatArray:
+    """:func:`batch_ray_ranges` with numpy (the reference of the compiled twin)."""
     rows = cx.shape[0]
     m = directions.shape[0]
     out = np.full(rows * m, np.inf)
@@ -123,9 +155,7 @@ def batch_ray_ranges(  # noqa: PLR0917  # the rays, the circles of every row
     inside = h <= 0.0
     # The beams sorted by angle, and each pair's cone [c - w, c + w] as index ranges into
     # them (three shifts by 2 pi cover a cone that wraps around +-pi).
-    beam_angle = np.arctan2(directions[:, 1], directions[:, 0])
-    order = np.argsort(beam_angle, kind="stable")
-    sorted_angle = beam_angle[order]
+    order, sorted_angle = beam_order(directions)
     d = np.hypot(px, py)
     with np.errstate(invalid="ignore", divide="ignore"):
         half = np.arcsin(np.minimum(r / d, 1.0)) + _ANGLE_MARGIN

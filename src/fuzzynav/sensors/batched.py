@@ -32,17 +32,27 @@ from dataclasses import dataclass, replace
 import numpy as np
 from numpy.typing import NDArray
 
+from fuzzynav import kernels
 from fuzzynav.controllers.base import Observation
 from fuzzynav.controllers.batched import BatchObservation
 from fuzzynav.robot.kinematics import wrap_angle
 from fuzzynav.scenarios.model import Scenario
 from fuzzynav.sensors.batch_rays import batch_ray_ranges
-from fuzzynav.sensors.faults import FaultInjector
+from fuzzynav.sensors.faults import FaultInjector, Faults
 from fuzzynav.sensors.scan_perception import SensorPerception
 from fuzzynav.sensors.segments import ALPHA_MAX, SegmentParams
 from fuzzynav.sensors.sensor import RangeSensor
 
-__all__ = ["BatchSensorPerception", "SensorBatchObservation", "batch_segments"]
+__all__ = [
+    "BatchSensorPerception",
+    "FaultState",
+    "SensorBatchObservation",
+    "batch_segments",
+    "scan_estimates",
+    "scan_estimates_numpy",
+    "scan_readings",
+    "scan_readings_numpy",
+]
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.intp]
@@ -146,6 +156,83 @@ def batch_segments(
     return seg_row[order], first[order].astype(np.intp), count[order].astype(np.intp)
 
 
+@dataclass(frozen=True, slots=True, eq=False)
+class FaultState:
+    """The faults' state of every episode, updated in place.
+
+    Attributes:
+        stuck: the stuck beam's value per episode (NaN before its first scan).
+        has_stuck: ``(n,)``, True once ``stuck`` holds a value.
+        line: the delay line, ``(n, delay + 1, n_beams)``, a ring of raw scans.
+        calls: scans taken per episode.
+    """
+
+    stuck: FloatArray
+    has_stuck: BoolArray
+    line: FloatArray
+    calls: IntArray
+
+    @classmethod
+    def empty(cls, n: int, faults: Faults, beams: int) -> FaultState:
+        """The state of ``n`` fresh episodes."""
+        return cls(
+            np.full(n, math.nan),
+            np.zeros(n, dtype=bool),
+            np.zeros((n, faults.delay + 1, beams)),
+            np.zeros(n, dtype=np.intp),
+        )
+
+
+def scan_readings(  # noqa: PLR0917  # the sensor, its faults, the rows, their draws and state
+    sensor: RangeSensor,
+    faults: Faults,
+    true: FloatArray,
+    draws: tuple[FloatArray, ...],
+    episode: IntArray,
+    state: FaultState,
+) -> tuple[FloatArray, BoolArray]:
+    """Readings, faults and the boundary of every row: ``(ranges, valid)`` (module docstring).
+
+    ``draws`` is ``(z, u, z_fault, u_dropout, u_nan)`` (the last three empty without
+    faults); ``state`` is updated for the rows ``episode``. With the numba backend the
+    compiled twin ``fuzzynav.fast.rays.scan_readings`` runs (equal bit for bit).
+    """
+    impl = kernels.lookup("rays.scan_readings", scan_readings_numpy)
+    return impl(sensor, faults, true, draws, episode, state)
+
+
+def scan_readings_numpy(  # noqa: PLR0917  # as scan_readings
+    sensor: RangeSensor,
+    faults: Faults,
+    true: FloatArray,
+    draws: tuple[FloatArray, ...],
+    episode: IntArray,
+    state: FaultState,
+) -> tuple[FloatArray, BoolArray]:
+    """:func:`scan_readings` with numpy (the reference of the compiled twin)."""
+    s, f = sensor, faults
+    z, u, zf, u_drop, u_nan = draws
+    raw = s.noisy(true, z, u)
+    if f.active:
+        ret = raw < s.range_max
+        raw[ret] += f.noise * zf[ret]
+        raw[u_drop < f.dropout] = s.range_max
+        if f.stuck is not None:
+            first = ~state.has_stuck[episode]
+            state.stuck[episode[first]] = raw[first, f.stuck]
+            state.has_stuck[episode] = True
+            raw[:, f.stuck] = state.stuck[episode]
+        raw[u_nan < f.nan] = np.nan
+        depth = f.delay + 1
+        calls = state.calls[episode]
+        state.line[episode, calls % depth] = raw
+        state.calls[episode] = calls + 1
+        raw = state.line[episode, np.maximum(calls - f.delay, 0) % depth]
+    finite = np.isfinite(raw)
+    ranges = np.clip(np.where(finite, raw, s.range_max), s.range_min, s.range_max)
+    return ranges, finite & (ranges < s.range_max)
+
+
 class BatchSensorPerception:
     """Sensor perception of ``n`` episodes (module docstring).
 
@@ -194,24 +281,15 @@ class BatchSensorPerception:
                 for s, on in zip(scenarios, inflated, strict=True)
             ]
         )
-        beams = sensor.n_beams
-        self._stuck = np.full(n, math.nan)
-        self._has_stuck = np.zeros(n, dtype=bool)
-        depth = self.faults.delay + 1
-        self._line = np.zeros((n, depth, beams))
-        self._calls = np.zeros(n, dtype=np.intp)
+        self.state = FaultState.empty(n, self.faults, sensor.n_beams)
 
-    def _readings(self, episode: IntArray, true: FloatArray) -> FloatArray:
-        """Noise, drop-outs and faults of every row (random numbers row by row)."""
-        s, f = self.sensor, self.faults
-        rows, beams = true.shape
-        z = np.empty((rows, beams))
-        u = np.empty((rows, beams))
-        active = f.active
-        if active:
-            zf = np.empty((rows, beams))
-            u_drop = np.empty((rows, beams))
-            u_nan = np.empty((rows, beams))
+    def _draws(self, episode: IntArray, beams: int) -> tuple[FloatArray, ...]:
+        """Each row's random numbers from its episode's generator, in the single order."""
+        rows = episode.shape[0]
+        active = self.faults.active
+        z, u = np.empty((rows, beams)), np.empty((rows, beams))
+        shape = (rows, beams) if active else (0, beams)
+        zf, u_drop, u_nan = np.empty(shape), np.empty(shape), np.empty(shape)
         rngs = self.rngs
         # Drawn straight into the rows (``out=``): the same numbers as ``size=beams``.
         for j, e in enumerate(episode.tolist()):
@@ -222,28 +300,7 @@ class BatchSensorPerception:
                 rng.standard_normal(out=zf[j])
                 rng.random(out=u_drop[j])
                 rng.random(out=u_nan[j])
-        hit = true < s.range_max
-        safe = np.where(hit, true, s.range_max)
-        noisy = safe + (s.sigma_abs + s.sigma_rel * safe) * z
-        ok = hit & (noisy < s.range_max) & (u >= s.dropout)
-        readings = np.where(ok, np.clip(noisy, s.range_min, s.range_max), s.range_max)
-        if not active:
-            return readings
-        raw = readings.copy()
-        ret = raw < s.range_max
-        raw[ret] += f.noise * zf[ret]
-        raw[u_drop < f.dropout] = s.range_max
-        if f.stuck is not None:
-            first = ~self._has_stuck[episode]
-            self._stuck[episode[first]] = raw[first, f.stuck]
-            self._has_stuck[episode] = True
-            raw[:, f.stuck] = self._stuck[episode]
-        raw[u_nan < f.nan] = np.nan
-        depth = f.delay + 1
-        calls = self._calls[episode]
-        self._line[episode, calls % depth] = raw
-        self._calls[episode] = calls + 1
-        return np.asarray(self._line[episode, np.maximum(calls - f.delay, 0) % depth])
+        return z, u, zf, u_drop, u_nan
 
     def move_circles(self, episode: IntArray, cx: FloatArray, cy: FloatArray) -> None:
         """The circles of episodes ``episode`` at centres ``cx, cy`` ``(rows, m)`` from now on."""
@@ -280,11 +337,9 @@ class BatchSensorPerception:
         )
         rows = episode.shape[0]
         true = t_rays.reshape(rows, s.n_beams, s.rays_per_beam).min(axis=2)
-        raw = self._readings(episode, true)
-        finite = np.isfinite(raw)
-        ranges = np.clip(np.where(finite, raw, s.range_max), s.range_min, s.range_max)
-        valid = finite & (ranges < s.range_max)
-        bearing, distance, radius, mask = self._estimates(ranges, valid)
+        draws = self._draws(episode, s.n_beams)
+        ranges, valid = scan_readings(s, self.faults, true, draws, episode, self.state)
+        bearing, distance, radius, mask = scan_estimates(s, self.segment, ranges, valid)
         inflation = self.inflation[episode][:, None]
         width = np.minimum(2.0 * np.arctan2(radius + inflation, distance), _HALF_PI)
         width = np.where(mask, width, 0.0)
@@ -319,34 +374,48 @@ class BatchSensorPerception:
             sensor=s,
         )
 
-    def _estimates(
-        self, ranges: FloatArray, valid: BoolArray
-    ) -> tuple[FloatArray, FloatArray, FloatArray, BoolArray]:
-        """Segments' bearing, distance and radius, padded ``(rows, k)``, and their mask."""
-        s = self.sensor
-        rows, m = ranges.shape
-        seg_row, first, count = batch_segments(ranges, valid, self.segment, s.full_circle)
-        delta = s.spacing
-        a0 = float(s.angles[0]) if m else 0.0
-        bearing = a0 + (first + 0.5 * (count - 1)) * delta
-        bearing = (bearing + math.pi) % (2.0 * math.pi) - math.pi
-        total = int(count.sum())
-        seg_start = np.r_[0, np.cumsum(count)[:-1]] if count.shape[0] else count
-        offset = np.arange(total) - np.repeat(seg_start, count)
-        beam = (np.repeat(first, count) + offset) % m
-        values = ranges[np.repeat(seg_row, count), beam]
-        nearest = np.minimum.reduceat(values, seg_start) if total else np.zeros(0)
-        extent = np.clip(count * delta - s.cone, 0.25 * delta, ALPHA_MAX)
-        sn = np.sin(0.5 * extent)
-        radius = nearest * sn / (1.0 - sn)
-        distance = nearest + radius
-        per_row = np.bincount(seg_row, minlength=rows)
-        k = int(per_row.max()) if rows else 0
-        row_start = np.r_[0, np.cumsum(per_row)[:-1]]
-        col = np.arange(seg_row.shape[0]) - row_start[seg_row]
-        out = [np.zeros((rows, k)) for _ in range(3)]
-        mask = np.zeros((rows, k), dtype=bool)
-        for arr, val in zip(out, (bearing, distance, radius), strict=True):
-            arr[seg_row, col] = val
-        mask[seg_row, col] = True
-        return out[0], out[1], out[2], mask
+
+def scan_estimates(
+    sensor: RangeSensor, params: SegmentParams, ranges: FloatArray, valid: BoolArray
+) -> tuple[FloatArray, FloatArray, FloatArray, BoolArray]:
+    """Segments' bearing, distance and radius, padded ``(rows, k)``, and their mask.
+
+    As :func:`fuzzynav.sensors.segments.estimate_obstacles` for every row; ``k`` is the
+    largest number of segments of a row. With the numba backend the compiled twin
+    ``fuzzynav.fast.rays.scan_estimates`` runs (equal bit for bit).
+    """
+    impl = kernels.lookup("rays.scan_estimates", scan_estimates_numpy)
+    return impl(sensor, params, ranges, valid)
+
+
+def scan_estimates_numpy(
+    sensor: RangeSensor, params: SegmentParams, ranges: FloatArray, valid: BoolArray
+) -> tuple[FloatArray, FloatArray, FloatArray, BoolArray]:
+    """:func:`scan_estimates` with numpy (the reference of the compiled twin)."""
+    s = sensor
+    rows, m = ranges.shape
+    seg_row, first, count = batch_segments(ranges, valid, params, s.full_circle)
+    delta = s.spacing
+    a0 = float(s.angles[0]) if m else 0.0
+    bearing = a0 + (first + 0.5 * (count - 1)) * delta
+    bearing = (bearing + math.pi) % (2.0 * math.pi) - math.pi
+    total = int(count.sum())
+    seg_start = np.r_[0, np.cumsum(count)[:-1]] if count.shape[0] else count
+    offset = np.arange(total) - np.repeat(seg_start, count)
+    beam = (np.repeat(first, count) + offset) % m
+    values = ranges[np.repeat(seg_row, count), beam]
+    nearest = np.minimum.reduceat(values, seg_start) if total else np.zeros(0)
+    extent = np.clip(count * delta - s.cone, 0.25 * delta, ALPHA_MAX)
+    sn = np.sin(0.5 * extent)
+    radius = nearest * sn / (1.0 - sn)
+    distance = nearest + radius
+    per_row = np.bincount(seg_row, minlength=rows)
+    k = int(per_row.max()) if rows else 0
+    row_start = np.r_[0, np.cumsum(per_row)[:-1]]
+    col = np.arange(seg_row.shape[0]) - row_start[seg_row]
+    out = [np.zeros((rows, k)) for _ in range(3)]
+    mask = np.zeros((rows, k), dtype=bool)
+    for arr, val in zip(out, (bearing, distance, radius), strict=True):
+        arr[seg_row, col] = val
+    mask[seg_row, col] = True
+    return out[0], out[1], out[2], mask

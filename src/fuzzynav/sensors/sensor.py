@@ -210,12 +210,20 @@ class RangeSensor:
         m = self.n_beams
         z = rng.standard_normal(m)
         u = rng.random(m)
+        ranges = self.noisy(true_ranges, z, u)
+        return ranges, ranges < self.range_max
+
+    def noisy(self, true_ranges: FloatArray, z: FloatArray, u: FloatArray) -> FloatArray:
+        """Readings from exact ranges, normals ``z`` and uniforms ``u`` (any equal shapes).
+
+        The arithmetic of :meth:`read` (module docstring), elementwise: a reading is below
+        ``range_max`` exactly when it is a return (``range_min < range_max``).
+        """
         hit = true_ranges < self.range_max
         safe = np.where(hit, true_ranges, self.range_max)
         noisy = safe + (self.sigma_abs + self.sigma_rel * safe) * z
-        valid = hit & (noisy < self.range_max) & (u >= self.dropout)
-        ranges = np.where(valid, np.clip(noisy, self.range_min, self.range_max), self.range_max)
-        return ranges, valid
+        ok = hit & (noisy < self.range_max) & (u >= self.dropout)
+        return np.where(ok, np.clip(noisy, self.range_min, self.range_max), self.range_max)
 
     def scan(  # noqa: PLR0917  # the pose and the circles, in equation order
         self,
