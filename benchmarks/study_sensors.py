@@ -3,6 +3,7 @@
 Run::
 
     .venv/bin/python benchmarks/study_sensors.py [--worlds N] [--jobs J] [--scheduler ADDR]
+        [--kernels numpy|numba]
 
 Each condition is a ``fuzzynav bench`` (:mod:`fuzzynav.experiments.bench`) on the worlds
 ``0..N-1`` of seed 0 with ``--perception lidar --faults noise=SIGMA,dropout=P``: extra
@@ -13,6 +14,10 @@ random numbers: the controllers are compared on the same draws). All (condition,
 tasks share one process pool (``--jobs``, every core by default). Success = ``reached``;
 intervals are 95 % Wilson score intervals
 (:func:`fuzzynav.experiments.bench_summary.wilson_interval`).
+
+``--kernels numba`` (the extra ``fuzzynav[fast]``) runs every task with the compiled twins
+of :mod:`fuzzynav.fast` (:func:`fuzzynav.kernels.use` in each worker): the same
+``results.csv`` as numpy, bit for bit (``tests/fast``), faster.
 
 Writes ``benchmarks/results/sensors.md`` (the table, the command, the wall time) and
 ``benchmarks/results/sensors.png`` (success against noise and against drop-out, one line
@@ -29,6 +34,7 @@ from __future__ import annotations
 import argparse
 import concurrent.futures as cf
 import csv
+import functools
 import os
 import resource
 import sys
@@ -36,6 +42,7 @@ import tempfile
 import time
 from pathlib import Path
 
+from fuzzynav import kernels
 from fuzzynav.experiments.bench import (
     BenchConfig,
     compute_chunk,
@@ -65,8 +72,20 @@ def faults_text(noise: float, dropout: float) -> str:
     return ",".join(parts) or "none"
 
 
+def run_chunk_with(backend: str, *args: object) -> None:
+    """:func:`run_chunk` computed with the kernels ``backend`` (in a worker)."""
+    kernels.use(backend)
+    run_chunk(*args)  # type: ignore[arg-type]
+
+
+def compute_chunk_with(backend: str, *args: object) -> dict:
+    """:func:`compute_chunk` computed with the kernels ``backend`` (on a Dask worker)."""
+    kernels.use(backend)
+    return compute_chunk(*args)  # type: ignore[arg-type]
+
+
 def run_study(
-    worlds: int, jobs: int, work: Path, scheduler: str | None = None
+    worlds: int, jobs: int, work: Path, scheduler: str | None = None, backend: str = "numpy"
 ) -> dict[tuple[float, float], Path]:
     """Run every condition's bench into ``work``; the output directory per condition.
 
@@ -109,10 +128,17 @@ def run_study(
                 file=sys.stderr,
             )
 
-        run_tasks(scheduler, compute_chunk, [(cfg, c, [name]) for cfg, c, name, _ in tasks], store)
+        run_tasks(
+            scheduler,
+            functools.partial(compute_chunk_with, backend),
+            [(cfg, c, [name]) for cfg, c, name, _ in tasks],
+            store,
+        )
         tasks = []
     with cf.ProcessPoolExecutor(jobs) as pool:
-        futures = [pool.submit(run_chunk, cfg, c, [name], out) for cfg, c, name, out in tasks]
+        futures = [
+            pool.submit(run_chunk_with, backend, cfg, c, [name], out) for cfg, c, name, out in tasks
+        ]
         for future in cf.as_completed(futures):
             future.result()
             done += 1
@@ -142,13 +168,14 @@ def success_table(
 
 
 def markdown(table: dict[tuple[float, float, str], tuple[int, int]], worlds: int, jobs: int,
-             seconds: float, cpu_seconds: float) -> str:  # fmt: skip
+             seconds: float, cpu_seconds: float, *, backend: str = "numpy") -> str:  # fmt: skip
     """The results table as Markdown (``seconds`` wall, ``cpu_seconds`` in the workers)."""
     episodes = len(conditions()) * len(CONTROLLERS) * worlds
     lines = [
         "# Success rate against lidar noise and drop-outs",
         "",
-        f"`.venv/bin/python benchmarks/study_sensors.py --worlds {worlds} --jobs {jobs}`: "
+        f"`.venv/bin/python benchmarks/study_sensors.py --worlds {worlds} --jobs {jobs}"
+        f"{' --kernels ' + backend if backend != 'numpy' else ''}`: "
         f"worlds 0-{worlds - 1} of seed {SEED} (`fuzzynav bench --worlds {worlds} --seed "
         f"{SEED} --controllers {','.join(CONTROLLERS)} --perception lidar --faults ...`), "
         f"{len(conditions())} conditions x {len(CONTROLLERS)} controllers = "
@@ -223,15 +250,27 @@ def main() -> int:
     parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
     parser.add_argument("--out", type=Path, default=RESULTS)
     parser.add_argument("--scheduler", help="run on Dask: local:N or tcp://HOST:PORT")
+    parser.add_argument(
+        "--kernels",
+        choices=kernels.BACKENDS,
+        default="numpy",
+        help="numpy (default) or numba (compiled twins; pip install 'fuzzynav[fast]')",
+    )
     args = parser.parse_args()
+    try:
+        kernels.use(args.kernels)  # fails here, in one line, if numba is missing
+    except kernels.KernelsError as err:
+        print(f"study_sensors.py: {err}", file=sys.stderr)
+        return 2
     tic = time.perf_counter()
     with tempfile.TemporaryDirectory(prefix="fuzzynav-sensors-") as work:
-        table = success_table(run_study(args.worlds, args.jobs, Path(work), args.scheduler))
+        dirs = run_study(args.worlds, args.jobs, Path(work), args.scheduler, args.kernels)
+        table = success_table(dirs)
     seconds = time.perf_counter() - tic
     cpu = resource.getrusage(resource.RUSAGE_CHILDREN)  # the pool's workers, joined
     cpu_seconds = cpu.ru_utime + cpu.ru_stime
     args.out.mkdir(parents=True, exist_ok=True)
-    text = markdown(table, args.worlds, args.jobs, seconds, cpu_seconds)
+    text = markdown(table, args.worlds, args.jobs, seconds, cpu_seconds, backend=args.kernels)
     (args.out / "sensors.md").write_text(text, encoding="utf-8")
     plot(table, args.out / "sensors.png")
     print(text, end="")
