@@ -18,6 +18,11 @@ order (see :mod:`fuzzynav.sensors.scan_perception`):
    equivalent circles and widths, and the threat (the oracle's rule), padded to the step's
    largest number of segments.
 
+Steps 1-3 are :func:`~fuzzynav.sensors.batch_rays.batch_ray_ranges`,
+:func:`scan_readings` and :func:`scan_estimates`; with ``fuzzynav.kernels.use("numba")``
+each runs its compiled twin from :mod:`fuzzynav.fast.rays` (equal bit for bit; the random
+draws and the widths' ``arctan2`` stay in numpy, see ``docs/sensors.md``).
+
 The observation is a :class:`SensorBatchObservation`: a
 :class:`~fuzzynav.controllers.batched.BatchObservation` that also carries every row's
 scan (``scan_ranges``, ``scan_valid``; ``row(j)`` attaches it as ``Observation.scan``).
