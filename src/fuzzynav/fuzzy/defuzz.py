@@ -193,6 +193,17 @@ class _InclusionExclusion(Defuzzifier):
         """Number of inclusion-exclusion pieces (a measure of the cost per evaluation)."""
         return len(self._scalar_pieces)
 
+    def kernel_arrays(self) -> dict[str, FloatArray | IntArray]:
+        """``parents`` (rows: parent subset, term), ``sub``, ``low``, ``high`` per piece and
+        the ``(2, 3P)`` ``weights`` of :meth:`batch`, for the compiled twin."""
+        return {
+            "parents": np.array(self._parents, dtype=np.int64).reshape(-1, 2),
+            "sub": self._sub.astype(np.int64),
+            "low": self._low[:, 0].copy(),
+            "high": self._high[:, 0].copy(),
+            "weights": np.ascontiguousarray(self._weights, dtype=np.float64),
+        }
+
     def batch(self, A: FloatArray) -> FloatArray:
         n, p = A.shape[1], len(self._sub)
         Cs = np.empty((self._n_subsets, n))

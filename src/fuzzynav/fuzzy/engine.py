@@ -19,20 +19,20 @@ inf included; ``extend`` evaluates the terms at the value as it is and refuses `
 
 from __future__ import annotations
 
-import math
 from collections.abc import Mapping, Sequence
 from typing import Literal, TypeVar
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from fuzzynav import kernels
 from fuzzynav.errors import InputValueError, UnknownNameError, did_you_mean
 from fuzzynav.fuzzy.general import FllSystem, GeneralInference
 from fuzzynav.fuzzy.inference import Inference, check_rule
 from fuzzynav.fuzzy.rules import Rule
 from fuzzynav.fuzzy.variables import InputVariable, OutputVariable, Variable
 
-__all__ = ["Engine"]
+__all__ = ["Engine", "evaluate_flat"]
 
 Conjunction = Literal["min", "product"]
 Disjunction = Literal["max", "probsum"]
@@ -417,18 +417,34 @@ class Engine:
                 f"engine {self._name!r}: expected input arrays that broadcast together, "
                 f"got shapes {shapes}"
             ) from None
-        flat = [
-            v.checked(np.broadcast_to(a, shape).reshape(-1))
-            for v, a in zip(self._inputs, arrays, strict=True)
-        ]
-        total = math.prod(shape)
-        outs = [np.empty(total) for _ in self._outputs]
-        for start in range(0, total, CHUNK_ROWS):
-            stop = min(total, start + CHUNK_ROWS)
-            results = self._inference.batch([x[start:stop] for x in flat])
-            for out, result in zip(outs, results, strict=True):
-                out[start:stop] = result
+        flat = [np.broadcast_to(a, shape).reshape(-1) for a in arrays]
+        evaluate = kernels.lookup("fuzzy.evaluate_flat", evaluate_flat)
+        outs = evaluate(self._inference, self._inputs, len(self._outputs), flat)
         return {n: o.reshape(shape) for n, o in zip(self._output_names, outs, strict=True)}
+
+
+def evaluate_flat(
+    inference: Inference | GeneralInference,
+    inputs: Sequence[InputVariable],
+    n_outputs: int,
+    flat: Sequence[NDArray[np.float64]],
+) -> list[NDArray[np.float64]]:
+    """The ``n_outputs`` outputs at ``n`` points, ``flat[i]`` the values of input ``i``,
+    shape ``(n,)``.
+
+    Checks and clips each input (:meth:`InputVariable.checked`), then evaluates in chunks
+    of :data:`CHUNK_ROWS`. The numpy path of :meth:`Engine.evaluate`; its compiled twin is
+    ``fuzzynav.fast.fuzzy.evaluate_flat``.
+    """
+    checked = [v.checked(x) for v, x in zip(inputs, flat, strict=True)]
+    total = checked[0].shape[0]
+    outs = [np.empty(total) for _ in range(n_outputs)]
+    for start in range(0, total, CHUNK_ROWS):
+        stop = min(total, start + CHUNK_ROWS)
+        results = inference.batch([x[start:stop] for x in checked])
+        for out, result in zip(outs, results, strict=True):
+            out[start:stop] = result
+    return outs
 
 
 def _as_array(engine: str, name: str, value: object) -> NDArray[np.float64]:

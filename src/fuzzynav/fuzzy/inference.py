@@ -29,6 +29,7 @@ from numpy.typing import NDArray
 from fuzzynav.errors import InputValueError, UnknownNameError, did_you_mean
 from fuzzynav.fuzzy.defuzz import Aggregation, Defuzzifier, Implication, make_defuzzifier
 from fuzzynav.fuzzy.rules import Antecedent, Not, Proposition, Rule
+from fuzzynav.fuzzy.tables import Tables, build_tables
 from fuzzynav.fuzzy.terms import PiecewiseLinear, Term
 from fuzzynav.fuzzy.variables import InputVariable, OutputVariable
 
@@ -171,6 +172,26 @@ class Inference:
             for a, w, t in zip(self._antecedents, self._weights, self._targets, strict=True)
         )
         self._policies = tuple((v.name, *v.universe, v.policy) for v in inputs)
+        self._inputs = tuple(inputs)
+        self._tables: Tables | None = None
+
+    def tables(self) -> Tables:
+        """This inference as flat arrays, for a compiled evaluator (built once, cached)."""
+        if self._tables is None:
+            self._tables = build_tables(
+                self._inputs,
+                pairs=list(self._index),
+                vector_fns=[fn for _, fn in self._degree_vector],
+                antecedents=self._antecedents,
+                weights=self._weights,
+                targets=self._targets,
+                n_slots=self._n_slots,
+                defuzzifiers=self.defuzzifiers,
+                conjunction=self._conj,
+                disjunction=self._disj,
+                merge_by_sum=self._sum,
+            )
+        return self._tables
 
     def scalar(self, values: Mapping[str, object]) -> dict[str, float]:
         """Evaluate at one point, in pure Python.

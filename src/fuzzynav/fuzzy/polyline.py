@@ -143,6 +143,10 @@ class Defuzzifier:
     def batch(self, A: FloatArray) -> FloatArray:  # pragma: no cover - abstract
         raise NotImplementedError
 
+    def kernel_arrays(self) -> dict[str, FloatArray | IntArray] | None:
+        """This defuzzifier as flat arrays for a compiled twin, or None if it has none."""
+        return None
+
     def scalar(self, a: Sequence[float]) -> float:
         """Pure-Python evaluation; the default implementation calls :meth:`batch`."""
         return float(self.batch(np.asarray(a, dtype=np.float64).reshape(-1, 1))[0])

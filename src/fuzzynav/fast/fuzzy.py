@@ -1,0 +1,257 @@
+"""The compiled twin of the Mamdani engine's batched evaluation (area ``fuzzy``).
+
+:func:`evaluate_flat` replaces :func:`fuzzynav.fuzzy.engine.evaluate_flat` (what
+:meth:`Engine.evaluate <fuzzynav.fuzzy.Engine.evaluate>` calls) by one compiled call per
+evaluation: check and clip the inputs, fuzzify, run every rule's antecedent program,
+merge the activations into slots and, for each output on the exact inclusion-exclusion
+path (centroid with implication min and aggregation max: the paper's two systems), the
+closed-form centroid. It walks the arrays of
+:meth:`Inference.tables <fuzzynav.fuzzy.inference.Inference.tables>` point by point in the
+numpy path's operation order (the same IEEE operations: ``+ - * /``, min and max), so the
+result is bit for bit the numpy one (tests/fast/test_fuzzy.py).
+
+Falls back to numpy for what it does not compile: a complete fuzzylite system
+(``Engine.from_system``); terms other than Triangle, Trapezoid and step-free
+piecewise-linear ones are fuzzified by numpy before the call (their ``exp`` differs from
+numba's in the last bit); outputs on the general polyline or numerical path (bisector,
+maxima, implication product, aggregation sum, smooth terms) are defuzzified by numpy from
+the compiled activations; a NaN input is reported by the numpy path.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numba
+import numpy as np
+from numpy.typing import NDArray
+
+from fuzzynav import kernels
+from fuzzynav.fuzzy.engine import evaluate_flat as numpy_evaluate_flat
+from fuzzynav.fuzzy.general import GeneralInference
+from fuzzynav.fuzzy.inference import Inference
+from fuzzynav.fuzzy.tables import (
+    AND,
+    INTERP,
+    LOAD,
+    LOAD_NOT,
+    NOT,
+    NUMPY,
+    TRIANGLE,
+)
+from fuzzynav.fuzzy.variables import InputVariable
+
+__all__ = ["evaluate_flat", "register"]
+
+FloatArray = NDArray[np.float64]
+
+
+@numba.njit(cache=True)
+def _triangle(x: float, a: float, b: float, c: float) -> float:  # pragma: no cover - compiled
+    """``Triangle.__call__`` at one point, in its operation order."""
+    rise = (x - a) / (b - a) if b > a else (1.0 if x >= b else 0.0)
+    fall = (c - x) / (c - b) if c > b else (1.0 if x <= b else 0.0)
+    out = min(rise, fall)
+    if x <= a or x >= c:
+        out = 0.0
+    if x == b:
+        out = 1.0
+    return min(max(out, 0.0), 1.0)
+
+
+@numba.njit(cache=True)
+def _trapezoid(x: float, a: float, b: float, c: float, d: float) -> float:  # pragma: no cover
+    """``Trapezoid.__call__`` at one point, in its operation order."""
+    rise = (x - a) / (b - a) if b > a else (1.0 if x >= b else 0.0)
+    fall = (d - x) / (d - c) if d > c else (1.0 if x <= c else 0.0)
+    out = min(min(rise, fall), 1.0)  # noqa: PLW3301 - the numpy formula's order
+    if x <= a or x >= d:
+        out = 0.0
+    if b <= x <= c:
+        out = 1.0
+    return min(max(out, 0.0), 1.0)
+
+
+@numba.njit(cache=True)
+def _kernel(  # noqa: PLR0917 - one compiled call walks every table (arrays, not objects)
+    X: FloatArray,
+    low: FloatArray,
+    high: FloatArray,
+    clip: NDArray[np.int64],
+    deg_input: NDArray[np.int64],
+    deg_kind: NDArray[np.int64],
+    deg_off: NDArray[np.int64],
+    deg_x: FloatArray,
+    deg_y: FloatArray,
+    given: FloatArray,
+    code: NDArray[np.int64],
+    arg: NDArray[np.int64],
+    rule_off: NDArray[np.int64],
+    weights: FloatArray,
+    conj_min: int,
+    disj_max: int,
+    merge_by_sum: int,
+    target: NDArray[np.int64],
+    target_off: NDArray[np.int64],
+    slot_off: NDArray[np.int64],
+    exact: NDArray[np.int64],
+    center: FloatArray,
+    lo: FloatArray,
+    hi: FloatArray,
+    default: FloatArray,
+    parent_off: NDArray[np.int64],
+    parents: NDArray[np.int64],
+    piece_off: NDArray[np.int64],
+    sub: NDArray[np.int64],
+    piece_low: FloatArray,
+    piece_high: FloatArray,
+    piece_weights: FloatArray,
+) -> tuple[int, FloatArray, FloatArray]:  # pragma: no cover - compiled
+    n_in, n = X.shape
+    n_out = exact.shape[0]
+    values = np.empty((n_out, n))
+    acts = np.zeros((slot_off[n_out], n))
+    # Inputs: a NaN is reported (the numpy path raises the error), clip as np.clip does.
+    Xc = np.empty((n_in, n))
+    for i in range(n_in):
+        for j in range(n):
+            x = X[i, j]
+            if np.isnan(x):
+                return 1, values, acts
+            if clip[i] == 1:
+                x = min(max(x, low[i]), high[i])
+            Xc[i, j] = x
+    # Fuzzification, one row per (input, term).
+    n_deg = deg_kind.shape[0]
+    degrees = np.empty((n_deg, n))
+    for d in range(n_deg):
+        kind = deg_kind[d]
+        i = deg_input[d]
+        p0, p1 = deg_off[d], deg_off[d + 1]
+        if kind == INTERP:
+            degrees[d] = np.interp(Xc[i], deg_x[p0:p1], deg_y[p0:p1])
+        elif kind == NUMPY:
+            degrees[d] = given[d]
+        elif kind == TRIANGLE:
+            a, b, c = deg_x[p0], deg_x[p0 + 1], deg_x[p0 + 2]
+            for j in range(n):
+                degrees[d, j] = _triangle(Xc[i, j], a, b, c)
+        else:
+            a, b, c, e = deg_x[p0], deg_x[p0 + 1], deg_x[p0 + 2], deg_x[p0 + 3]
+            for j in range(n):
+                degrees[d, j] = _trapezoid(Xc[i, j], a, b, c, e)
+    stack = np.empty(max(1, code.shape[0]))
+    n_rules = weights.shape[0]
+    for j in range(n):
+        # Rules: strength, weight, activation of the target slots.
+        for r in range(n_rules):
+            top = 0
+            for q in range(rule_off[r], rule_off[r + 1]):
+                op = code[q]
+                if op == LOAD:
+                    stack[top] = degrees[arg[q], j]
+                    top += 1
+                elif op == LOAD_NOT:
+                    stack[top] = 1.0 - degrees[arg[q], j]
+                    top += 1
+                elif op == NOT:
+                    stack[top - 1] = 1.0 - stack[top - 1]
+                else:
+                    a, b = stack[top - 2], stack[top - 1]
+                    top -= 1
+                    if op == AND:
+                        stack[top - 1] = min(a, b) if conj_min == 1 else a * b
+                    else:
+                        stack[top - 1] = max(a, b) if disj_max == 1 else a + b - a * b
+            s = stack[0]
+            w = weights[r]
+            if w != 1.0:
+                s = s * w
+            for q in range(target_off[r], target_off[r + 1]):
+                k = target[q]
+                if merge_by_sum == 1:
+                    acts[k, j] += s
+                elif s > acts[k, j]:
+                    acts[k, j] = s
+        # Exact centroids: the inclusion-exclusion pieces of each such output.
+        for o in range(n_out):
+            if exact[o] == 0:
+                continue
+            s0 = slot_off[o]
+            k_terms = slot_off[o + 1] - s0
+            q0, q1 = parent_off[o], parent_off[o + 1]
+            cs = np.empty(k_terms + q1 - q0)
+            for k in range(k_terms):
+                cs[k] = acts[s0 + k, j]
+            for q in range(q0, q1):
+                cs[k_terms + q - q0] = min(cs[parents[q, 0]], acts[s0 + parents[q, 1], j])
+            p0, p1 = piece_off[o], piece_off[o + 1]
+            n_p = p1 - p0
+            w0 = 3 * p0
+            area = 0.0
+            moment = 0.0
+            first = True
+            for part in range(3):  # rows of Z: c' of every piece, then r², then r³
+                for p in range(p0, p1):
+                    c = min(cs[sub[p]], piece_high[p])
+                    r_ = max(c - piece_low[p], 0.0)
+                    rr = r_ * r_
+                    z = c if part == 0 else (rr if part == 1 else r_ * rr)
+                    col = w0 + part * n_p + (p - p0)
+                    ta = piece_weights[0, col] * z
+                    tm = piece_weights[1, col] * z
+                    if first:
+                        area, moment, first = ta, tm, False
+                    else:
+                        area += ta
+                        moment += tm
+            if area > 0.0:
+                value = center[o] + moment / area
+                values[o, j] = min(max(value, lo[o]), hi[o])
+            else:
+                values[o, j] = default[o]
+    return 0, values, acts
+
+
+def evaluate_flat(
+    inference: Inference | GeneralInference,
+    inputs: Sequence[InputVariable],
+    n_outputs: int,
+    flat: Sequence[FloatArray],
+) -> list[FloatArray]:
+    """The compiled twin of :func:`fuzzynav.fuzzy.engine.evaluate_flat` (same result)."""
+    if type(inference) is not Inference:
+        return numpy_evaluate_flat(inference, inputs, n_outputs, flat)
+    t = inference.tables()
+    for v, x in zip(inputs, flat, strict=True):
+        if v.policy != "clip":
+            v.checked(x)  # raises on a value the policy refuses; kept as it is
+    X = np.ascontiguousarray(np.stack(flat), dtype=np.float64)
+    n = X.shape[1]
+    given = np.zeros((0, n))
+    if t.numpy_terms:
+        given = np.zeros((t.deg_kind.shape[0], n))
+        for d, fn in t.numpy_terms:
+            i = int(t.deg_input[d])
+            given[d] = fn(inputs[i].checked(X[i]))
+    status, values, acts = _kernel(
+        X, t.low, t.high, t.clip, t.deg_input, t.deg_kind, t.deg_off, t.deg_x, t.deg_y,
+        given, t.code, t.arg, t.rule_off, t.weights, t.conj_min, t.disj_max, t.merge_by_sum,
+        t.target, t.target_off, t.slot_off, t.exact, t.center, t.lo, t.hi, t.default,
+        t.parent_off, t.parents, t.piece_off, t.sub, t.piece_low, t.piece_high,
+        t.piece_weights,
+    )  # fmt: skip
+    if status:  # a NaN: the numpy path raises the error naming the input
+        return numpy_evaluate_flat(inference, inputs, n_outputs, flat)
+    outs = []
+    for o, defuzzifier in enumerate(inference.defuzzifiers):
+        if t.exact[o]:
+            outs.append(values[o])
+        else:
+            outs.append(defuzzifier.batch(acts[t.slot_off[o] : t.slot_off[o + 1]]))
+    return outs
+
+
+def register() -> None:
+    """Install the twin of ``fuzzy.evaluate_flat``."""
+    kernels.register("fuzzy.evaluate_flat", evaluate_flat)
