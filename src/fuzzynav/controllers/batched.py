@@ -42,6 +42,7 @@ from typing import Protocol, runtime_checkable
 import numpy as np
 from numpy.typing import NDArray
 
+from fuzzynav import kernels
 from fuzzynav.controllers.apf import PotentialField
 from fuzzynav.controllers.base import Controller, Observation
 from fuzzynav.controllers.fuzzy import FuzzyController
@@ -56,6 +57,9 @@ __all__ = [
     "BatchSteering",
     "Replicated",
     "batch_controller",
+    "masked_column_subtract",
+    "masked_column_sum",
+    "select_threat",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -262,26 +266,14 @@ class BatchFuzzy:
         ``column = -1`` and ``theta_o = phi_o = 0`` where there is no candidate; ties go to
         the lowest column (``argmax`` returns the first maximum).
         """
-        front = self.params.front
         rows, m = obs.obstacle_width.shape
         if m == 0:
             zeros = np.zeros(rows)
             return np.full(rows, -1, dtype=np.intp), zeros, zeros.copy()
-        bearing, width, mask = obs.obstacle_bearing, obs.obstacle_width, obs.obstacle_mask
-        if front == "all":
-            score = np.where(mask, width, -np.inf)
-        elif front == "cone":
-            score = np.where(mask & (np.abs(bearing) <= 0.5 * math.pi), width, -np.inf)
-        else:  # cos
-            ahead = np.abs(bearing) < 0.5 * math.pi
-            score = np.where(mask, np.where(ahead, width * np.cos(bearing), 0.0), -np.inf)
-        col = np.argmax(score, axis=1)
-        r = np.arange(rows)
-        best = score[r, col]
-        has = best > 0.0 if front == "cos" else np.isfinite(best)
-        theta_o = np.where(has, best, 0.0)
-        phi_o = np.where(has, bearing[r, col], 0.0)
-        return np.where(has, col, -1).astype(np.intp), theta_o, phi_o
+        select = kernels.lookup("controllers.select_threat", select_threat)
+        return select(
+            obs.obstacle_bearing, obs.obstacle_width, obs.obstacle_mask, self.params.front
+        )
 
     def command(self, observation: BatchObservation) -> BatchCommand:
         """The commands of all rows (see :class:`FuzzyController` for the equations)."""
@@ -383,7 +375,9 @@ class BatchSteering:
         p = self.params
         phi = obs.obstacle_bearing
         terms = p.k_o * phi * np.exp(-p.c3 * np.abs(phi) - p.c4 * obs.obstacle_distance)
-        return _column_sum(np.where(obs.obstacle_mask, terms, 0.0))
+        return kernels.lookup("controllers.masked_column_sum", masked_column_sum)(
+            terms, obs.obstacle_mask
+        )
 
     def _spf(self, obs: BatchObservation) -> FloatArray:
         """``sum_i k_o phi_i exp(-c3 max(0, |phi_i| - w_i/2) - c4 d_eq,i)`` per row."""
@@ -394,7 +388,7 @@ class BatchSteering:
         d_eq = p.r_ref * (1.0 / np.tan(half) - 1.0)
         outside = np.abs(phi) - half
         terms = p.k_o * phi * np.exp(-p.c3 * np.where(outside > 0.0, outside, 0.0) - p.c4 * d_eq)
-        return _column_sum(np.where(live, terms, 0.0))
+        return kernels.lookup("controllers.masked_column_sum", masked_column_sum)(terms, live)
 
     def command(self, observation: BatchObservation) -> BatchCommand:
         """Integrate every row's steering dynamics over its period; drive at ``v0``."""
@@ -450,13 +444,8 @@ class BatchPotentialField:
         rho = np.maximum(np.where(near, rho, p.rho0), p.rho_min)
         magnitude = p.k_rep * (1.0 / rho - 1.0 / p.rho0) / (rho * rho)
         phi = obs.obstacle_bearing
-        rx = np.zeros(obs.rows)
-        ry = np.zeros(obs.rows)
-        push_x = np.where(near, magnitude * np.cos(phi), 0.0)
-        push_y = np.where(near, magnitude * np.sin(phi), 0.0)
-        for j in range(phi.shape[1]):
-            rx -= push_x[:, j]
-            ry -= push_y[:, j]
+        subtract = kernels.lookup("controllers.masked_column_subtract", masked_column_subtract)
+        rx, ry = subtract(magnitude * np.cos(phi), magnitude * np.sin(phi), near)
         fx, fy = fx + rx, fy + ry
         error = np.arctan2(fy, fx)
         limit = obs.omega_max
@@ -466,16 +455,61 @@ class BatchPotentialField:
         return BatchCommand(v, omega, internals)
 
 
-def _column_sum(terms: FloatArray) -> FloatArray:
-    """Row sums of ``(rows, m)`` added column by column, left to right (``0.0`` start).
+def select_threat(
+    bearing: FloatArray, width: FloatArray, mask: BoolArray, front: str
+) -> tuple[IntArray, FloatArray, FloatArray]:
+    """Per row of ``(rows, m >= 1)`` obstacles ``(column, theta_o, phi_o)`` for ``front``.
+
+    The numpy body of :meth:`BatchFuzzy.select_threat` (its compiled twin:
+    ``fuzzynav.fast.controllers``).
+    """
+    rows = bearing.shape[0]
+    if front == "all":
+        score = np.where(mask, width, -np.inf)
+    elif front == "cone":
+        score = np.where(mask & (np.abs(bearing) <= 0.5 * math.pi), width, -np.inf)
+    else:  # cos
+        ahead = np.abs(bearing) < 0.5 * math.pi
+        score = np.where(mask, np.where(ahead, width * np.cos(bearing), 0.0), -np.inf)
+    col = np.argmax(score, axis=1)
+    r = np.arange(rows)
+    best = score[r, col]
+    has = best > 0.0 if front == "cos" else np.isfinite(best)
+    theta_o = np.where(has, best, 0.0)
+    phi_o = np.where(has, bearing[r, col], 0.0)
+    return np.where(has, col, -1).astype(np.intp), theta_o, phi_o
+
+
+def masked_column_sum(terms: FloatArray, mask: BoolArray) -> FloatArray:
+    """Row sums of ``terms`` where ``mask`` (``(rows, m)``), column by column from ``0.0``.
 
     The single controllers add their obstacles one by one from ``0.0``; numpy's pairwise
-    ``sum`` would add them in another order (a different rounding).
+    ``sum`` would add them in another order (a different rounding). Compiled twin:
+    ``fuzzynav.fast.controllers``.
     """
+    masked = np.where(mask, terms, 0.0)
     total = np.zeros(terms.shape[0])
     for j in range(terms.shape[1]):
-        total += terms[:, j]
+        total += masked[:, j]
     return total
+
+
+def masked_column_subtract(
+    x: FloatArray, y: FloatArray, mask: BoolArray
+) -> tuple[FloatArray, FloatArray]:
+    """``0.0`` minus the entries of ``x`` and of ``y`` where ``mask``, column by column.
+
+    How :class:`BatchPotentialField` subtracts its repulsions (the single controller's
+    order). Compiled twin: ``fuzzynav.fast.controllers``.
+    """
+    push_x = np.where(mask, x, 0.0)
+    push_y = np.where(mask, y, 0.0)
+    rx = np.zeros(x.shape[0])
+    ry = np.zeros(x.shape[0])
+    for j in range(x.shape[1]):
+        rx -= push_x[:, j]
+        ry -= push_y[:, j]
+    return rx, ry
 
 
 def batch_controller(controller: Controller | BatchController) -> BatchController:
