@@ -6,7 +6,9 @@ Run ``make bench``, i.e.::
 
 In one run, on both paper systems (SPEC section 4: ``go_to_target``, ``avoid_obstacle``):
 
-- **fuzzynav**, loaded by name from its packaged FLL files;
+- **fuzzynav**, loaded by name from its packaged FLL files; its batched path also with
+  each kernel backend (``fuzzynav.kernels``: numpy, and the numba twin of
+  ``fuzzynav[fast]`` when installed), one evaluation on 1-point arrays and the batch;
 - **pyfuzzylite**, built by its own FLL importer from the same packaged FLL text, run in its
   own venv (it needs numpy<2) by ``peers/fuzzylite_worker.py``, which times inside that
   process and prints JSON; once with its default ``Centroid`` resolution (1000, the
@@ -288,7 +290,55 @@ def measure_fuzzynav(cases: list[Case]) -> list[Row]:
     return [
         Row("fuzzynav", version, fast, batch, "one `evaluate` call", errors, True),
         Row("fuzzynav, `evaluate` on 0-d inputs", version, zero_d, None, "", None),
+        *measure_kernels(cases),
     ]
+
+
+def measure_kernels(cases: list[Case]) -> list[Row]:
+    """fuzzynav's batched path, numpy beside numba (issue 12): ``evaluate`` on 1-point
+    arrays (the whole batched path for one point) and on the batch; the numba outputs must
+    equal numpy's bit for bit, else the run stops. No rows without numba."""
+    import fuzzynav
+    from fuzzynav import kernels
+    from fuzzynav.fuzzy.systems import load_system
+
+    try:
+        kernels.use("numba")
+    except kernels.KernelsError as error:
+        print(f"  numba rows left out: {error}", flush=True)
+        return []
+    rows = []
+    for backend in kernels.BACKENDS:
+        kernels.use(backend)
+        one: dict[str, float] = {}
+        batch: dict[str, float] = {}
+        errors: dict[str, float] = {}
+        for case in cases:
+            name, out = case.system.name, case.system.output.name
+            engine = load_system(name)
+            point = {k: np.array([v]) for k, v in case.mapping(SCALAR_POINTS[name]).items()}
+            inputs = dict(zip(case.names, case.batch, strict=True))
+            engine.evaluate(inputs)  # compiles (or loads the compiled cache) once
+
+            def one_array(e: Any = engine, p: dict[str, FloatArray] = point) -> object:
+                return e.evaluate(p)
+
+            def one_batch(e: Any = engine, x: dict[str, FloatArray] = inputs) -> object:
+                return e.evaluate(x)
+
+            one[name] = median_call_seconds(one_array, REPEATS, MIN_TIME)
+            batch[name] = once_seconds(one_batch, REPEATS) / BATCH_SIZE
+            grid = engine.evaluate(dict(zip(case.names, case.grid, strict=True)))[out]
+            errors[name] = max_error(grid, case.grid_reference)
+            kernels.use("numpy")
+            expected = engine.evaluate(inputs)[out]
+            kernels.use(backend)
+            if not np.array_equal(engine.evaluate(inputs)[out], expected):
+                raise SystemExit(f"bench_engine: {backend} kernels differ from numpy on {name}")
+        label = f"fuzzynav, {backend} kernels: `evaluate` on 1-point arrays / batch"
+        rows.append(Row(label, fuzzynav.__version__, one, batch, "one `evaluate` call", errors))
+    kernels.use("numpy")
+    return rows
 
 
 def measure_python_peer(

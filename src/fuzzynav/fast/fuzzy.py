@@ -20,6 +20,7 @@ the compiled activations; a NaN input is reported by the numpy path.
 
 from __future__ import annotations
 
+import weakref
 from collections.abc import Sequence
 
 import numba
@@ -38,12 +39,17 @@ from fuzzynav.fuzzy.tables import (
     NOT,
     NUMPY,
     TRIANGLE,
+    Tables,
 )
 from fuzzynav.fuzzy.variables import InputVariable
 
 __all__ = ["evaluate_flat", "register"]
 
 FloatArray = NDArray[np.float64]
+
+_PACKED: weakref.WeakKeyDictionary[Inference, tuple[NDArray[np.int64], FloatArray]] = (
+    weakref.WeakKeyDictionary()
+)
 
 
 @numba.njit(cache=True)
@@ -142,6 +148,13 @@ def _kernel(  # noqa: PLR0917 - one compiled call walks every table (arrays, not
                 degrees[d, j] = _trapezoid(Xc[i, j], a, b, c, e)
     stack = np.empty(max(1, code.shape[0]))
     n_rules = weights.shape[0]
+    width = 1
+    pieces = 1
+    for o in range(n_out):
+        width = max(width, slot_off[o + 1] - slot_off[o] + parent_off[o + 1] - parent_off[o])
+        pieces = max(pieces, piece_off[o + 1] - piece_off[o])
+    cs = np.empty(width)
+    z = np.empty(3 * pieces)  # one column of Z: c' of every piece, then r², then r³
     for j in range(n):
         # Rules: strength, weight, activation of the target slots.
         for r in range(n_rules):
@@ -180,7 +193,6 @@ def _kernel(  # noqa: PLR0917 - one compiled call walks every table (arrays, not
             s0 = slot_off[o]
             k_terms = slot_off[o + 1] - s0
             q0, q1 = parent_off[o], parent_off[o + 1]
-            cs = np.empty(k_terms + q1 - q0)
             for k in range(k_terms):
                 cs[k] = acts[s0 + k, j]
             for q in range(q0, q1):
@@ -188,29 +200,75 @@ def _kernel(  # noqa: PLR0917 - one compiled call walks every table (arrays, not
             p0, p1 = piece_off[o], piece_off[o + 1]
             n_p = p1 - p0
             w0 = 3 * p0
+            for p in range(n_p):
+                c = min(cs[sub[p0 + p]], piece_high[p0 + p])
+                r_ = max(c - piece_low[p0 + p], 0.0)
+                rr = r_ * r_
+                z[p] = c
+                z[n_p + p] = rr
+                z[2 * n_p + p] = r_ * rr
             area = 0.0
             moment = 0.0
-            first = True
-            for part in range(3):  # rows of Z: c' of every piece, then r², then r³
-                for p in range(p0, p1):
-                    c = min(cs[sub[p]], piece_high[p])
-                    r_ = max(c - piece_low[p], 0.0)
-                    rr = r_ * r_
-                    z = c if part == 0 else (rr if part == 1 else r_ * rr)
-                    col = w0 + part * n_p + (p - p0)
-                    ta = piece_weights[0, col] * z
-                    tm = piece_weights[1, col] * z
-                    if first:
-                        area, moment, first = ta, tm, False
-                    else:
-                        area += ta
-                        moment += tm
+            for q in range(3 * n_p):  # summed in Z's row order, from the first term
+                ta = piece_weights[0, w0 + q] * z[q]
+                tm = piece_weights[1, w0 + q] * z[q]
+                if q == 0:
+                    area, moment = ta, tm
+                else:
+                    area += ta
+                    moment += tm
             if area > 0.0:
                 value = center[o] + moment / area
                 values[o, j] = min(max(value, lo[o]), hi[o])
             else:
                 values[o, j] = default[o]
     return 0, values, acts
+
+
+_INTS = (
+    "clip", "deg_input", "deg_kind", "deg_off", "code", "arg", "rule_off", "target",
+    "target_off", "slot_off", "exact", "parent_off", "parents", "piece_off", "sub",
+)  # fmt: skip
+_FLOATS = (
+    "low", "high", "deg_x", "deg_y", "weights", "center", "lo", "hi", "default",
+    "piece_low", "piece_high", "piece_weights",
+)  # fmt: skip
+_OPERATORS = ("conj_min", "disj_max", "merge_by_sum")
+_HEAD = len(_INTS) + 1 + len(_FLOATS) + 1 + len(_OPERATORS)
+
+
+def _pack(t: Tables) -> tuple[NDArray[np.int64], FloatArray]:
+    """Every table in one int64 and one float64 array (one dispatch costs per argument).
+
+    ``ints`` starts with a head: the offsets of the integer tables (from 0, after the
+    head), those of the float tables in ``floats``, then the three operator flags.
+    """
+    int_parts = [np.asarray(getattr(t, k), dtype=np.int64).reshape(-1) for k in _INTS]
+    float_parts = [np.asarray(getattr(t, k), dtype=np.float64).reshape(-1) for k in _FLOATS]
+    int_off = np.cumsum([0] + [p.size for p in int_parts]) + _HEAD
+    float_off = np.cumsum([0] + [p.size for p in float_parts])
+    flags = [getattr(t, k) for k in _OPERATORS]
+    head = np.concatenate([int_off, float_off, flags]).astype(np.int64)
+    ints = np.concatenate([head, *int_parts]).astype(np.int64)
+    return ints, np.concatenate(float_parts).astype(np.float64)
+
+
+@numba.njit(cache=True)
+def _packed(
+    X: FloatArray, given: FloatArray, ints: NDArray[np.int64], floats: FloatArray
+) -> tuple[int, FloatArray, FloatArray]:  # pragma: no cover - compiled
+    """:func:`_kernel` on the arrays of :func:`_pack`."""
+    f0 = 16  # len(_INTS) + 1: where the float offsets start in the head
+    i = [ints[ints[k] : ints[k + 1]] for k in range(15)]
+    f = [floats[ints[f0 + k] : ints[f0 + k + 1]] for k in range(12)]
+    flags = ints[f0 + 13 : f0 + 16]
+    parents = np.ascontiguousarray(i[12]).reshape(-1, 2)
+    piece_weights = np.ascontiguousarray(f[11]).reshape(2, -1)
+    return _kernel(
+        X, f[0], f[1], i[0], i[1], i[2], i[3], f[2], f[3], given, i[4], i[5], i[6], f[4],
+        flags[0], flags[1], flags[2], i[7], i[8], i[9], i[10], f[5], f[6], f[7], f[8],
+        i[11], parents, i[13], i[14], f[9], f[10], piece_weights,
+    )  # fmt: skip
 
 
 def evaluate_flat(
@@ -234,13 +292,10 @@ def evaluate_flat(
         for d, fn in t.numpy_terms:
             i = int(t.deg_input[d])
             given[d] = fn(inputs[i].checked(X[i]))
-    status, values, acts = _kernel(
-        X, t.low, t.high, t.clip, t.deg_input, t.deg_kind, t.deg_off, t.deg_x, t.deg_y,
-        given, t.code, t.arg, t.rule_off, t.weights, t.conj_min, t.disj_max, t.merge_by_sum,
-        t.target, t.target_off, t.slot_off, t.exact, t.center, t.lo, t.hi, t.default,
-        t.parent_off, t.parents, t.piece_off, t.sub, t.piece_low, t.piece_high,
-        t.piece_weights,
-    )  # fmt: skip
+    packed = _PACKED.get(inference)
+    if packed is None:
+        packed = _PACKED[inference] = _pack(t)
+    status, values, acts = _packed(X, given, *packed)
     if status:  # a NaN: the numpy path raises the error naming the input
         return numpy_evaluate_flat(inference, inputs, n_outputs, flat)
     outs = []

@@ -407,6 +407,12 @@ class Engine:
             return {k: np.asarray(v, dtype=np.float64) for k, v in scalar.items()}
         self._check_keys(values)
         arrays = [_as_array(self._name, v.name, values[v.name]) for v in self._inputs]
+        shape = arrays[0].shape
+        if all(a.shape == shape for a in arrays):  # nothing to broadcast (the usual case)
+            flat = [a.reshape(-1) for a in arrays]
+            evaluate = kernels.lookup("fuzzy.evaluate_flat", evaluate_flat)
+            outs = evaluate(self._inference, self._inputs, len(self._outputs), flat)
+            return {n: o.reshape(shape) for n, o in zip(self._output_names, outs, strict=True)}
         try:
             shape = np.broadcast_shapes(*(a.shape for a in arrays))
         except ValueError:
