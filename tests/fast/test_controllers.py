@@ -17,6 +17,7 @@ from fuzzynav.controllers.registry import make_controller
 from fuzzynav.scenarios.loader import load_scenario
 from fuzzynav.sim.batch import simulate_batch
 from fuzzynav.worlds import WorldSpec, generate_world
+from tests.strategies import trapezoids, triangles
 
 pytest.importorskip("numba", reason="make test installs fuzzynav[fast]")
 
@@ -76,6 +77,15 @@ def test_column_sums_twins_are_numpy_bit_for_bit(obstacles, scale: float, tiny: 
     got = _twin("masked_column_subtract")(terms, bearing, mask)
     for e, g in zip(expected, got, strict=True):
         assert _bits(e, g)
+
+
+@settings(max_examples=150, deadline=None)
+@given(st.one_of(triangles(), trapezoids()), st.data())
+def test_term_degrees_twin_is_the_terms_own_formula_bit_for_bit(term, data) -> None:  # type: ignore[no-untyped-def]
+    # Vertical steps included (a = b, c = d are drawn): the formula, not an interpolation.
+    near = st.one_of(st.sampled_from(term.parameters), st.floats(-1e3, 1e3))
+    x = np.array(data.draw(st.lists(near, min_size=1, max_size=12))).reshape(-1, 1)
+    assert _bits(batched.term_degrees(term, x), _twin("term_degrees")(term, x))
 
 
 def _scenes() -> list:  # type: ignore[type-arg]

@@ -47,6 +47,7 @@ from fuzzynav.controllers.apf import PotentialField
 from fuzzynav.controllers.base import Controller, Observation
 from fuzzynav.controllers.fuzzy import FuzzyController
 from fuzzynav.controllers.potential import FajenWarren, SteeringPotential
+from fuzzynav.fuzzy.terms import Term
 
 __all__ = [
     "BatchCommand",
@@ -60,6 +61,7 @@ __all__ = [
     "masked_column_subtract",
     "masked_column_sum",
     "select_threat",
+    "term_degrees",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -258,7 +260,7 @@ class BatchFuzzy:
         """Degree of ``theta_o`` [rad] in ``Big`` (clipped as the engine clips), same shape."""
         if self._theta_range is not None:
             theta_o = np.clip(theta_o, *self._theta_range)
-        return np.asarray(self._big(theta_o), dtype=np.float64)
+        return kernels.lookup("controllers.term_degrees", term_degrees)(self._big, theta_o)
 
     def select_threat(self, obs: BatchObservation) -> tuple[IntArray, FloatArray, FloatArray]:
         """Per row ``(column, theta_o, phi_o)`` as the parameter ``front`` says, ``(rows,)``.
@@ -478,6 +480,14 @@ def select_threat(
     theta_o = np.where(has, best, 0.0)
     phi_o = np.where(has, bearing[r, col], 0.0)
     return np.where(has, col, -1).astype(np.intp), theta_o, phi_o
+
+
+def term_degrees(term: Term, x: FloatArray) -> FloatArray:
+    """``term``'s degrees at ``x`` (any shape), as the term computes them on arrays.
+
+    Compiled twin (Triangle and Trapezoid): ``fuzzynav.fast.controllers``.
+    """
+    return np.asarray(term(x), dtype=np.float64)
 
 
 def masked_column_sum(terms: FloatArray, mask: BoolArray) -> FloatArray:

@@ -7,7 +7,9 @@ number of numpy calls (one per obstacle column, or a dozen per step), not arithm
   first maximum per row as ``argmax``; ``cos`` uses numba's ``cos``, equal to numpy's on
   this machine (tests/fast/test_controllers.py checks it on drawn and real inputs);
 * ``masked_column_sum``: the steering potentials' repulsion sum, column by column from 0;
-* ``masked_column_subtract``: the potential field's repulsion, subtracted column by column.
+* ``masked_column_subtract``: the potential field's repulsion, subtracted column by column;
+* ``term_degrees``: the fuzzy controller's ``mu_Big`` (a Triangle or Trapezoid term's own
+  formula, as ``Term.__call__`` computes it).
 
 Same operations in the same order: the results are numpy's bit for bit. The ``exp``,
 ``tan`` and ``arctan2`` around them stay in numpy (numba's differ in the last bit).
@@ -23,8 +25,16 @@ from numpy.typing import NDArray
 
 from fuzzynav import kernels
 from fuzzynav.controllers.batched import select_threat as numpy_select_threat
+from fuzzynav.fast.fuzzy import _trapezoid, _triangle
+from fuzzynav.fuzzy.terms import Term, Trapezoid, Triangle
 
-__all__ = ["masked_column_subtract", "masked_column_sum", "register", "select_threat"]
+__all__ = [
+    "masked_column_subtract",
+    "masked_column_sum",
+    "register",
+    "select_threat",
+    "term_degrees",
+]
 
 FloatArray = NDArray[np.float64]
 BoolArray = NDArray[np.bool_]
@@ -95,6 +105,17 @@ def _column_subtract(
     return rx, ry
 
 
+@numba.njit(cache=True)
+def _degrees(x: FloatArray, kind: int, p: FloatArray) -> FloatArray:  # pragma: no cover
+    out = np.empty(x.shape[0])
+    for j in range(x.shape[0]):
+        if kind == 0:
+            out[j] = _triangle(x[j], p[0], p[1], p[2])
+        else:
+            out[j] = _trapezoid(x[j], p[0], p[1], p[2], p[3])
+    return out
+
+
 def _floats(a: FloatArray) -> FloatArray:
     return np.ascontiguousarray(a, dtype=np.float64)
 
@@ -114,6 +135,17 @@ def select_threat(
     return col.astype(np.intp), theta, phi
 
 
+def term_degrees(term: Term, x: FloatArray) -> FloatArray:
+    """Twin of :func:`fuzzynav.controllers.batched.term_degrees` (Triangle, Trapezoid)."""
+    kind = type(term)
+    if kind is not Triangle and kind is not Trapezoid:
+        return np.asarray(term(x), dtype=np.float64)
+    flat = _floats(np.asarray(x, dtype=np.float64).reshape(-1))
+    params = np.array(term.parameters, dtype=np.float64)
+    out = _degrees(flat, 0 if kind is Triangle else 1, params)
+    return out.reshape(np.shape(x))
+
+
 def masked_column_sum(terms: FloatArray, mask: BoolArray) -> FloatArray:
     """Twin of :func:`fuzzynav.controllers.batched.masked_column_sum`."""
     return _column_sum(_floats(terms), _bools(mask))
@@ -131,3 +163,4 @@ def register() -> None:
     kernels.register("controllers.select_threat", select_threat)
     kernels.register("controllers.masked_column_sum", masked_column_sum)
     kernels.register("controllers.masked_column_subtract", masked_column_subtract)
+    kernels.register("controllers.term_degrees", term_degrees)
