@@ -21,7 +21,8 @@ the compiled activations; a NaN input is reported by the numpy path.
 from __future__ import annotations
 
 import weakref
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
 
 import numba
 import numpy as np
@@ -47,9 +48,8 @@ __all__ = ["evaluate_flat", "register"]
 
 FloatArray = NDArray[np.float64]
 
-_PACKED: weakref.WeakKeyDictionary[Inference, tuple[NDArray[np.int64], FloatArray]] = (
-    weakref.WeakKeyDictionary()
-)
+_PREPARED: weakref.WeakKeyDictionary[Inference, _Prepared] = weakref.WeakKeyDictionary()
+_NO_ROWS = np.zeros((0, 0))
 
 
 @numba.njit(cache=True)
@@ -271,6 +271,35 @@ def _packed(
     )  # fmt: skip
 
 
+@dataclass(frozen=True, slots=True)
+class _Prepared:
+    """What :func:`evaluate_flat` needs of one inference, built once."""
+
+    ints: NDArray[np.int64]
+    floats: FloatArray
+    strict: tuple[int, ...]  # inputs whose policy is not clip
+    numpy_terms: tuple[tuple[int, int, Callable[[FloatArray], FloatArray]], ...]
+    n_degrees: int
+    numpy_outputs: tuple[tuple[int, int, int], ...]  # (output, first slot, end slot)
+
+
+def _prepare(inference: Inference, inputs: Sequence[InputVariable]) -> _Prepared:
+    t = inference.tables()
+    ints, floats = _pack(t)
+    return _Prepared(
+        ints,
+        floats,
+        tuple(i for i, v in enumerate(inputs) if v.policy != "clip"),
+        tuple((d, int(t.deg_input[d]), fn) for d, fn in t.numpy_terms),
+        int(t.deg_kind.shape[0]),
+        tuple(
+            (o, int(t.slot_off[o]), int(t.slot_off[o + 1]))
+            for o in range(t.exact.shape[0])
+            if not t.exact[o]
+        ),
+    )
+
+
 def evaluate_flat(
     inference: Inference | GeneralInference,
     inputs: Sequence[InputVariable],
@@ -280,30 +309,26 @@ def evaluate_flat(
     """The compiled twin of :func:`fuzzynav.fuzzy.engine.evaluate_flat` (same result)."""
     if type(inference) is not Inference:
         return numpy_evaluate_flat(inference, inputs, n_outputs, flat)
-    t = inference.tables()
-    for v, x in zip(inputs, flat, strict=True):
-        if v.policy != "clip":
-            v.checked(x)  # raises on a value the policy refuses; kept as it is
-    X = np.ascontiguousarray(np.stack(flat), dtype=np.float64)
-    n = X.shape[1]
-    given = np.zeros((0, n))
-    if t.numpy_terms:
-        given = np.zeros((t.deg_kind.shape[0], n))
-        for d, fn in t.numpy_terms:
-            i = int(t.deg_input[d])
+    prepared = _PREPARED.get(inference)
+    if prepared is None:
+        prepared = _PREPARED[inference] = _prepare(inference, inputs)
+    for i in prepared.strict:
+        inputs[i].checked(flat[i])  # raises on a value the policy refuses; kept as it is
+    n = flat[0].shape[0]
+    X = np.empty((len(flat), n))
+    for i, x in enumerate(flat):
+        X[i] = x
+    given = _NO_ROWS
+    if prepared.numpy_terms:
+        given = np.zeros((prepared.n_degrees, n))
+        for d, i, fn in prepared.numpy_terms:
             given[d] = fn(inputs[i].checked(X[i]))
-    packed = _PACKED.get(inference)
-    if packed is None:
-        packed = _PACKED[inference] = _pack(t)
-    status, values, acts = _packed(X, given, *packed)
+    status, values, acts = _packed(X, given, prepared.ints, prepared.floats)
     if status:  # a NaN: the numpy path raises the error naming the input
         return numpy_evaluate_flat(inference, inputs, n_outputs, flat)
-    outs = []
-    for o, defuzzifier in enumerate(inference.defuzzifiers):
-        if t.exact[o]:
-            outs.append(values[o])
-        else:
-            outs.append(defuzzifier.batch(acts[t.slot_off[o] : t.slot_off[o + 1]]))
+    outs = list(values)
+    for o, first, end in prepared.numpy_outputs:
+        outs[o] = inference.defuzzifiers[o].batch(acts[first:end])
     return outs
 
 
