@@ -4,7 +4,8 @@ For each controller, the same ``--worlds`` generated worlds (seed 0, as ``fuzzyn
 are run in one batch with ``fuzzynav.kernels.use("numpy")`` and then ``use("numba")``
 (compiled on a two-world warm-up first, so compile time is reported apart), and the
 trajectories are compared (equal to the last bit is expected). CPU seconds by
-``time.process_time``. ``--profile`` prints the top lines of a cProfile of the numba run.
+``time.process_time``, the least of ``--repeat`` alternated runs of each backend.
+``--profile`` prints the top lines of a cProfile of one more numba run.
 
     nice -n 5 .venv/bin/python benchmarks/bench_controller_kernels.py --worlds 100
 """
@@ -44,7 +45,8 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--worlds", type=int, default=100)
     parser.add_argument("--controllers", default="fuzzy,spf,fajen-warren,apf")
-    parser.add_argument("--profile", action="store_true")
+    parser.add_argument("--repeat", type=int, default=2, help="alternated runs of each")
+    parser.add_argument("--profile", action="store_true", help="cProfile one more numba run")
     args = parser.parse_args()
     scenarios = [generate_world(WorldSpec(), 0, i).scenario for i in range(args.worlds)]
     kernels.use("numba")
@@ -55,14 +57,18 @@ def main() -> None:
     print("| controller | worlds | robot-steps | numpy CPU s | numba CPU s | speed-up | same |")
     print("|---|---|---|---|---|---|---|")
     for name in args.controllers.split(","):
-        kernels.use("numpy")
-        cpu_np, ref = _run(scenarios, name)
-        kernels.use("numba")
+        cpu_np = cpu_nb = float("inf")
+        for _ in range(args.repeat):  # alternated, the least of each: a loaded machine
+            kernels.use("numpy")
+            cpu, ref = _run(scenarios, name)
+            cpu_np = min(cpu_np, cpu)
+            kernels.use("numba")
+            cpu, got = _run(scenarios, name)
+            cpu_nb = min(cpu_nb, cpu)
         if args.profile:
             profile = cProfile.Profile()
             profile.enable()
-        cpu_nb, got = _run(scenarios, name)
-        if args.profile:
+            _run(scenarios, name)
             profile.disable()
             pstats.Stats(profile).sort_stats("tottime").print_stats(15)
         steps = sum(len(t) - 1 for t in ref)
