@@ -15,6 +15,8 @@ __all__ = ["install"]
 #: The submodules of twins, each with a ``register()``.
 AREAS: tuple[str, ...] = (
     "rays",  # fuzzynav.fast.rays: the batched sensor perception
+    "fuzzy",  # fuzzynav.fast.fuzzy: the Mamdani engine's batched evaluation
+    "controllers",  # fuzzynav.fast.controllers: the batched controllers' column loops
 )
 
 
