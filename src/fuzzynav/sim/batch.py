@@ -57,7 +57,6 @@ from fuzzynav.sim.simulate import (
     NonFiniteCommandError,
     PerceptionSource,
     SimulationError,
-    simulate,
 )
 from fuzzynav.sim.trajectory import BASE_COLUMNS, COMPUTE_COLUMN, OUTCOMES, Trajectory
 
@@ -260,9 +259,22 @@ def simulate_batch(
         )
     if n == 0:
         return []
-    if any(has_shapes(s) for s in scenarios):
-        return _one_by_one(
-            scenarios, controller, record_internals, inflate, progress, perception, rngs
+    shaped = [has_shapes(s) for s in scenarios]
+    if any(shaped) and not all(shaped):  # a world without shapes has no scan in its oracle
+        from fuzzynav.sim.batch_shapes import split_batch  # noqa: PLC0415
+
+        return split_batch(
+            simulate_batch,
+            scenarios,
+            controller,
+            shaped,
+            rngs,
+            observed,
+            rng=rng,
+            record_internals=record_internals,
+            inflate=inflate,
+            progress=progress,
+            perception=perception,
         )
     plan = plan_of(scenarios)  # None when nothing moves (docs/dynamic.md)
     if plan is not None:
@@ -279,48 +291,16 @@ def simulate_batch(
     )
     run.plan = plan
     run.observed = observed
-    run.loop(BatchPerception.from_scenarios(scenarios, inflate=inflate), batch, observer)
+    rows_perception = BatchPerception.from_scenarios(scenarios, inflate=inflate)
+    if any(shaped):  # walls, polygons, maps: their batched twins (fuzzynav.sim.batch_shapes)
+        from fuzzynav.sim.batch_shapes import with_shapes  # noqa: PLC0415
+
+        rows_perception, observer = with_shapes(rows_perception, observer, scenarios, inflate)
+    run.loop(rows_perception, batch, observer)
     return run.trajectories()
 
 
 Observer = Callable[..., BatchObservation]
-
-
-def _one_by_one(  # noqa: PLR0917  # simulate_batch's arguments, passed on
-    scenarios: Sequence[Scenario],
-    controller: Controller | BatchController,
-    record_internals: bool,
-    inflate: bool | None,
-    progress: Callable[[int], None] | None,
-    perception: PerceptionSource | None,
-    rngs: Sequence[np.random.Generator] | None,
-) -> list[Trajectory]:
-    """Worlds with walls, polygons or a map: :func:`simulate` episode by episode.
-
-    The batched loop knows circles only; these episodes run one at a time (so they are
-    exactly what ``simulate`` gives, not vectorised). A batched-only controller is refused.
-    """
-    if getattr(controller, "batched", False) or not isinstance(controller, Controller):
-        raise InputValueError(
-            f"simulate_batch: controller {getattr(controller, 'name', controller)!r}: worlds "
-            "with walls, polygons or a map need a single (non-batched) controller"
-        )
-    out = []
-    for i, scenario in enumerate(scenarios):
-        rng = rngs[i] if rngs is not None else None
-        out.append(
-            simulate(
-                scenario,
-                controller,
-                rng=rng,
-                record_internals=record_internals,
-                inflate=inflate,
-                perception=perception,
-            )
-        )
-        if progress is not None:
-            progress(i + 1)
-    return out
 
 
 def _observer(
