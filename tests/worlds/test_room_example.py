@@ -74,7 +74,7 @@ def test_sensors_see_the_walls() -> None:
     assert scan.ranges[back] == pytest.approx((1.0 - 0.01) / abs(math.cos(off)), abs=1e-9)
 
 
-def test_batch_runs_shape_worlds_one_by_one(room) -> None:  # type: ignore[no-untyped-def]
+def test_a_batch_of_shape_worlds_runs_as_each_alone(room) -> None:  # type: ignore[no-untyped-def]
     short = replace(room, time_limit=0.5)
     got = simulate_batch([short, short], make_controller("fuzzy"))
     want = simulate(short, make_controller("fuzzy"), record_internals=False)
