@@ -312,6 +312,18 @@ class BatchSensorPerception:
         self.cx[episode] = cx
         self.cy[episode] = cy
 
+    def _true_ranges(
+        self,
+        episode: IntArray,
+        pose: tuple[FloatArray, FloatArray, FloatArray],
+        true: FloatArray,
+    ) -> FloatArray:
+        """The rows' true ranges per beam from the circles' ``true``; a subclass that sees
+        more than circles (:class:`fuzzynav.sim.batch_shapes.ShapeSensorPerception`) takes
+        the minimum with its own."""
+        del episode, pose
+        return true
+
     def observe(  # noqa: PLR0917  # as BatchPerception.observe, plus its rows
         self,
         rows_perception: object,
@@ -341,7 +353,9 @@ class BatchSensorPerception:
             s.range_max,
         )
         rows = episode.shape[0]
-        true = t_rays.reshape(rows, s.n_beams, s.rays_per_beam).min(axis=2)
+        true = self._true_ranges(
+            episode, pose, t_rays.reshape(rows, s.n_beams, s.rays_per_beam).min(axis=2)
+        )
         draws = self._draws(episode, s.n_beams)
         ranges, valid = scan_readings(s, self.faults, true, draws, episode, self.state)
         bearing, distance, radius, mask = scan_estimates(s, self.segment, ranges, valid)

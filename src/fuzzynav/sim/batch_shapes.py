@@ -272,7 +272,7 @@ class ShapeSensorPerception(BatchSensorPerception):
     from the batch's :class:`ShapeBatchPerception` at each call of :meth:`observe`.
     """
 
-    _pending: tuple[ShapesBatch, tuple[FloatArray, FloatArray, FloatArray]] | None
+    _pending: ShapesBatch | None
 
     @classmethod
     def around(cls, inner: BatchSensorPerception) -> ShapeSensorPerception:
@@ -293,17 +293,21 @@ class ShapeSensorPerception(BatchSensorPerception):
     ) -> SensorBatchObservation:
         """:meth:`BatchSensorPerception.observe`, the true ranges taking the shapes in."""
         assert isinstance(rows_perception, ShapeBatchPerception)
-        self._pending = (rows_perception.shapes, pose)
+        self._pending = rows_perception.shapes
         try:
             return BatchSensorPerception.observe(self, rows_perception, episode, pose, t, v, omega)
         finally:
             self._pending = None
 
-    def _readings(self, episode: IntArray, true: FloatArray) -> FloatArray:
+    def _true_ranges(
+        self,
+        episode: IntArray,
+        pose: tuple[FloatArray, FloatArray, FloatArray],
+        true: FloatArray,
+    ) -> FloatArray:
         if self._pending is not None:
-            shapes, pose = self._pending
-            true = np.minimum(true, shape_ranges(self.sensor, shapes, pose))
-        return BatchSensorPerception._readings(self, episode, true)
+            true = np.minimum(true, shape_ranges(self.sensor, self._pending, pose))
+        return true
 
 
 def with_shapes(
