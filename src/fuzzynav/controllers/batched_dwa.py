@@ -22,6 +22,7 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 
+from fuzzynav import kernels
 from fuzzynav.controllers.batched import BatchCommand, BatchObservation
 from fuzzynav.controllers.dwa import (
     _K_FLOOR,
@@ -140,59 +141,66 @@ class BatchDynamicWindow:
         """Nothing to reset."""
 
     def command(self, observation: BatchObservation) -> BatchCommand:
-        """Every row's best admissible sample (see the single controller)."""
-        p, o = self.params, observation
-        v_top = np.minimum(p.v0, o.v_max)
-        v_lo = np.minimum(np.maximum(0.0, o.v - p.a_max * o.dt), v_top)
-        v_hi = np.maximum(np.minimum(v_top, o.v + p.a_max * o.dt), v_lo)
-        w_lo = np.minimum(np.maximum(-o.omega_max, o.omega - p.alpha_max * o.dt), o.omega_max)
-        w_hi = np.maximum(np.minimum(o.omega_max, o.omega + p.alpha_max * o.dt), w_lo)
-        v = v_lo[:, None] + (v_hi - v_lo)[:, None] * self._fv
-        omega = window_samples(w_lo, w_hi, self._gw)
-        reach = o.obstacle_radius + (o.robot_radius[:, None] + p.margin)
-        keep = o.obstacle_mask & (o.obstacle_distance - reach <= p.dist_max + _CULL_MARGIN)
-        pair_row, pair_col = np.nonzero(keep)
-        bearing = o.obstacle_bearing[pair_row, pair_col]
-        distance = o.obstacle_distance[pair_row, pair_col]
-        ox, oy = distance * np.cos(bearing), distance * np.sin(bearing)
-        v_next = v_lo + (v_hi - v_lo) / (self._n_v - 1) if self._n_v > 1 else v_hi
-        v_arc = np.where(v > 0.0, v, v_next[:, None])
-        dist = batch_arc_clearance(
-            v_arc, omega, pair_row, ox, oy, reach[pair_row, pair_col], p.dist_max
-        )
-        t = p.heading_time
-        # The pose after heading_time: the trigonometry depends on omega only, so it is
-        # computed on the n_omega distinct turn rates of each row and broadcast over the
-        # n_v speeds (the same elementwise values as on the full grid).
-        rows, n_v, n_w = o.rows, self._n_v, self._n_w
-        w1 = omega[:, :n_w]
-        h1 = 0.5 * w1 * t
-        with np.errstate(divide="ignore", invalid="ignore"):
-            sinc1 = np.where(h1 == 0.0, 1.0, np.sin(h1) / h1)
-        cos1, sin1 = np.cos(h1), np.sin(h1)
-        s = (v * t).reshape(rows, n_v, n_w) * sinc1[:, None, :]
-        x = (s * cos1[:, None, :]).reshape(rows, n_v * n_w)
-        y = (s * sin1[:, None, :]).reshape(rows, n_v * n_w)
-        gx = (o.d_g * np.cos(o.phi_g))[:, None]
-        gy = (o.d_g * np.sin(o.phi_g))[:, None]
-        err = np.arctan2(gy - y, gx - x) - omega * t
-        err = np.abs(np.mod(np.abs(err) + math.pi, _TWO_PI) - math.pi)
-        heading = 1.0 - err / math.pi
-        velocity = v / p.v0
-        admissible = v * o.dt[:, None] + v * v / (2.0 * p.a_max) <= dist
-        score = p.alpha * heading + p.beta * (dist / p.dist_max) + p.gamma * velocity
-        score = np.where(admissible, score, -np.inf)
-        any_ok = admissible.any(axis=1)
-        w = self._n_w
-        away = away_side(
-            o.obstacle_distance, o.obstacle_radius, o.obstacle_bearing, o.obstacle_mask
-        )
-        brake = pick_best(dist[:, :w], v[:, :w], omega[:, :w], away)
-        best = np.where(any_ok, pick_best(score, v, omega, away), brake)
-        r = np.arange(o.rows)
-        internals = {
-            "dist": dist[r, best],
-            "score": score[r, best],
-            "admissible": np.count_nonzero(admissible, axis=1).astype(np.float64),
-        }
-        return BatchCommand(v[r, best], omega[r, best], internals)
+        """Every row's best admissible sample (see the single controller).
+
+        With the numba backend (:mod:`fuzzynav.kernels`), its compiled twin
+        :func:`fuzzynav.fast.dwa.batch_command` computes the same numbers.
+        """
+        return kernels.lookup("dwa.batch_command", _numpy_command)(self, observation)
+
+
+def _numpy_command(self: BatchDynamicWindow, observation: BatchObservation) -> BatchCommand:
+    """:meth:`BatchDynamicWindow.command` with numpy (the reference of the twin)."""
+    p, o = self.params, observation
+    v_top = np.minimum(p.v0, o.v_max)
+    v_lo = np.minimum(np.maximum(0.0, o.v - p.a_max * o.dt), v_top)
+    v_hi = np.maximum(np.minimum(v_top, o.v + p.a_max * o.dt), v_lo)
+    w_lo = np.minimum(np.maximum(-o.omega_max, o.omega - p.alpha_max * o.dt), o.omega_max)
+    w_hi = np.maximum(np.minimum(o.omega_max, o.omega + p.alpha_max * o.dt), w_lo)
+    v = v_lo[:, None] + (v_hi - v_lo)[:, None] * self._fv
+    omega = window_samples(w_lo, w_hi, self._gw)
+    reach = o.obstacle_radius + (o.robot_radius[:, None] + p.margin)
+    keep = o.obstacle_mask & (o.obstacle_distance - reach <= p.dist_max + _CULL_MARGIN)
+    pair_row, pair_col = np.nonzero(keep)
+    bearing = o.obstacle_bearing[pair_row, pair_col]
+    distance = o.obstacle_distance[pair_row, pair_col]
+    ox, oy = distance * np.cos(bearing), distance * np.sin(bearing)
+    v_next = v_lo + (v_hi - v_lo) / (self._n_v - 1) if self._n_v > 1 else v_hi
+    v_arc = np.where(v > 0.0, v, v_next[:, None])
+    dist = batch_arc_clearance(
+        v_arc, omega, pair_row, ox, oy, reach[pair_row, pair_col], p.dist_max
+    )
+    t = p.heading_time
+    # The pose after heading_time: the trigonometry depends on omega only, so it is
+    # computed on the n_omega distinct turn rates of each row and broadcast over the
+    # n_v speeds (the same elementwise values as on the full grid).
+    rows, n_v, n_w = o.rows, self._n_v, self._n_w
+    w1 = omega[:, :n_w]
+    h1 = 0.5 * w1 * t
+    with np.errstate(divide="ignore", invalid="ignore"):
+        sinc1 = np.where(h1 == 0.0, 1.0, np.sin(h1) / h1)
+    cos1, sin1 = np.cos(h1), np.sin(h1)
+    s = (v * t).reshape(rows, n_v, n_w) * sinc1[:, None, :]
+    x = (s * cos1[:, None, :]).reshape(rows, n_v * n_w)
+    y = (s * sin1[:, None, :]).reshape(rows, n_v * n_w)
+    gx = (o.d_g * np.cos(o.phi_g))[:, None]
+    gy = (o.d_g * np.sin(o.phi_g))[:, None]
+    err = np.arctan2(gy - y, gx - x) - omega * t
+    err = np.abs(np.mod(np.abs(err) + math.pi, _TWO_PI) - math.pi)
+    heading = 1.0 - err / math.pi
+    velocity = v / p.v0
+    admissible = v * o.dt[:, None] + v * v / (2.0 * p.a_max) <= dist
+    score = p.alpha * heading + p.beta * (dist / p.dist_max) + p.gamma * velocity
+    score = np.where(admissible, score, -np.inf)
+    any_ok = admissible.any(axis=1)
+    w = self._n_w
+    away = away_side(o.obstacle_distance, o.obstacle_radius, o.obstacle_bearing, o.obstacle_mask)
+    brake = pick_best(dist[:, :w], v[:, :w], omega[:, :w], away)
+    best = np.where(any_ok, pick_best(score, v, omega, away), brake)
+    r = np.arange(o.rows)
+    internals = {
+        "dist": dist[r, best],
+        "score": score[r, best],
+        "admissible": np.count_nonzero(admissible, axis=1).astype(np.float64),
+    }
+    return BatchCommand(v[r, best], omega[r, best], internals)

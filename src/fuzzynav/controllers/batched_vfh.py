@@ -24,6 +24,7 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 
+from fuzzynav import kernels
 from fuzzynav.controllers.batched import BatchCommand, BatchObservation
 from fuzzynav.controllers.vfh import (
     _QUANTUM,
@@ -197,26 +198,32 @@ class BatchVectorFieldHistogram:
         return cand_row[sort], cand_val[sort], n_valleys
 
     def command(self, observation: BatchObservation) -> BatchCommand:
-        """The command of every row (see the single controller)."""
+        """The command of every row (see the single controller).
+
+        With the numba backend (:mod:`fuzzynav.kernels`), its compiled twin
+        :func:`fuzzynav.fast.vfh.batch_command` computes the same numbers.
+        """
+        return kernels.lookup("vfh.batch_command", _numpy_command)(self, observation)
+
+    def _choose(
+        self,
+        obs: BatchObservation,
+        h: FloatArray,
+        cand_row: IntArray,
+        c: FloatArray,
+        k_t: FloatArray,
+    ) -> tuple[FloatArray, FloatArray]:
+        """Each row's cheapest candidate (NaN for none), with the tie rules, and the side
+        of the smaller mass (:func:`side_of_less_mass`)."""
         p = self.params
-        obs = observation
-        rows = obs.rows
         n = self.n_sectors
-        r_rs = obs.robot_radius + p.safety
-        angles, ranges, valid, spacing = self._scan(obs)
-        use = valid & (ranges <= p.window)
-        h = self._histogram(angles, ranges, use, spacing, r_rs)
-        free = self._free(obs, h, angles, ranges, use, r_rs)
-        k_t = obs.phi_g / self._alpha
-        cand_row, c, n_valleys = self._candidates(free, k_t)
-        e = obs.episode
-        previous = self._previous[e]
+        previous = self._previous[obs.episode]
         cost = p.mu1 * _circular(c, k_t[cand_row], n) + p.mu2 * _circular(c, 0.0, n)
         k_prev = (previous - obs.omega * obs.dt) / self._alpha
         has_prev = ~np.isnan(previous)[cand_row]
         cost = np.where(has_prev, cost + p.mu3 * _circular(c, k_prev[cand_row], n), cost)
         side = side_of_less_mass(h, self._psi)
-        best = np.full(rows, math.nan)
+        best = np.full(obs.rows, math.nan)
         starts = _row_starts(cand_row)
         if starts.shape[0]:
             counts = np.diff(np.r_[starts, cost.shape[0]])
@@ -229,10 +236,23 @@ class BatchVectorFieldHistogram:
             preferred = np.flatnonzero(tied & (c * side[cand_row] > 0.0))
             preferred = preferred[_row_starts(cand_row[preferred])]
             best[cand_row[preferred]] = c[preferred]
+        return best, side
+
+    def _finish(
+        self,
+        obs: BatchObservation,
+        h: FloatArray,
+        best: FloatArray,
+        side: FloatArray,
+        n_valleys: FloatArray,
+    ) -> BatchCommand:
+        """The command tracking each row's chosen direction ``best`` (NaN: none)."""
+        p = self.params
+        rows, n = obs.rows, self.n_sectors
         has = ~np.isnan(best)
         limit = obs.omega_max
         phi_c = np.where(has, best * self._alpha, math.nan)
-        self._previous[e] = phi_c
+        self._previous[obs.episode] = phi_c
         sector = np.where(has, np.rint(np.where(has, best, 0.0)), 0).astype(np.intp) % n
         h_c = np.where(has, h[np.arange(rows), sector], math.nan)
         with np.errstate(invalid="ignore"):
@@ -243,3 +263,18 @@ class BatchVectorFieldHistogram:
         omega = np.where(has, omega, turn)
         internals = {"phi_c": phi_c, "h_c": h_c, "n_valleys": n_valleys}
         return BatchCommand(v, omega, internals)
+
+
+def _numpy_command(self: BatchVectorFieldHistogram, observation: BatchObservation) -> BatchCommand:
+    """:meth:`BatchVectorFieldHistogram.command` with numpy (the reference of the twin)."""
+    p = self.params
+    obs = observation
+    r_rs = obs.robot_radius + p.safety
+    angles, ranges, valid, spacing = self._scan(obs)
+    use = valid & (ranges <= p.window)
+    h = self._histogram(angles, ranges, use, spacing, r_rs)
+    free = self._free(obs, h, angles, ranges, use, r_rs)
+    k_t = obs.phi_g / self._alpha
+    cand_row, c, n_valleys = self._candidates(free, k_t)
+    best, side = self._choose(obs, h, cand_row, c, k_t)
+    return self._finish(obs, h, best, side, n_valleys)

@@ -13,7 +13,10 @@ import importlib
 __all__ = ["install"]
 
 #: The submodules of twins, each with a ``register()``.
-AREAS: tuple[str, ...] = ()
+AREAS: tuple[str, ...] = (
+    "dwa",
+    "vfh",
+)
 
 
 def install() -> None:
