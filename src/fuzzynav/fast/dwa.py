@@ -9,7 +9,8 @@ calls between them, bit for bit (``tests/fast/test_dwa.py``):
    arc formulas up to the arguments of ``atan`` and ``atan2``; the pose after
    ``heading_time`` and the arguments of the heading's ``atan2``.
 2. numpy: ``atan`` and the two ``atan2`` (numba's differ from numpy's in the last bit on
-   this machine; ``sin``, ``cos``, ``hypot``, ``sqrt`` and ``%`` are the same).
+   this machine; ``sin``, ``cos``, ``hypot`` and ``sqrt`` are the same,
+   and ``np.mod`` is :func:`fuzzynav.fast._npmath.mod`).
 3. :func:`_choose`: the meeting lengths and their per-row minimum (NaN propagates, as in
    ``np.minimum.at``), the straight line, the cap, the objective, admissibility and the
    tie rules of :func:`fuzzynav.controllers.dwa.pick_best` and ``away_side``.
@@ -30,6 +31,9 @@ from fuzzynav import kernels
 from fuzzynav.controllers.batched import BatchCommand, BatchObservation
 from fuzzynav.controllers.batched_dwa import _CULL_MARGIN, _INTERVAL_SLACK, _NEAR_SURFACE
 from fuzzynav.controllers.dwa import _K_FLOOR
+from fuzzynav.fast._npmath import maximum as _maximum
+from fuzzynav.fast._npmath import minimum as _minimum
+from fuzzynav.fast._npmath import mod as _mod
 
 if TYPE_CHECKING:
     from fuzzynav.controllers.batched_dwa import BatchDynamicWindow
@@ -38,22 +42,6 @@ __all__ = ["batch_command", "register"]
 
 _TWO_PI = 2.0 * math.pi
 _PI = math.pi
-
-
-@numba.njit(cache=True, error_model="numpy")
-def _minimum(a: float, b: float) -> float:  # pragma: no cover - compiled
-    """``np.minimum``: NaN if either is NaN."""
-    if math.isnan(a) or math.isnan(b):
-        return math.nan
-    return a if a <= b else b
-
-
-@numba.njit(cache=True, error_model="numpy")
-def _maximum(a: float, b: float) -> float:  # pragma: no cover - compiled
-    """``np.maximum``: NaN if either is NaN."""
-    if math.isnan(a) or math.isnan(b):
-        return math.nan
-    return a if a >= b else b
 
 
 @numba.njit(cache=True, error_model="numpy")
@@ -87,6 +75,7 @@ def _prepare(  # noqa: PLR0917  # pragma: no cover - compiled
     moving = np.zeros((rows, s_count), dtype=np.bool_)
     dy = np.empty((rows, s_count))
     dx = np.empty((rows, s_count))
+    sin1, cos1, sinc1 = np.empty(n_w), np.empty(n_w), np.empty(n_w)
     for r in range(rows):
         v_top = _minimum(v0, v_max[r])
         v_lo = _minimum(_maximum(0.0, ov[r] - a_max * dt[r]), v_top)
@@ -116,13 +105,17 @@ def _prepare(  # noqa: PLR0917  # pragma: no cover - compiled
             if abs(k) < _K_FLOOR:
                 k = -_K_FLOOR if k < 0.0 else _K_FLOOR
             k_all[r, s] = k
-        for s in range(s_count):  # the pose after t on the arc of each sample
-            w1 = omega[r, s % n_w]
-            h1 = 0.5 * w1 * t
-            sinc1 = 1.0 if h1 == 0.0 else math.sin(h1) / h1
-            arc = (v[r, s] * t) * sinc1
-            dx[r, s] = gx - arc * math.cos(h1)
-            dy[r, s] = gy - arc * math.sin(h1)
+        for s in range(n_w):  # the pose after t: its trigonometry depends on omega only
+            h1 = 0.5 * omega[r, s] * t
+            sin1[s] = math.sin(h1)
+            sinc1[s] = 1.0 if h1 == 0.0 else sin1[s] / h1
+            cos1[s] = math.cos(h1)
+        for i in range(s_count // n_w):
+            for j in range(n_w):
+                s = i * n_w + j
+                arc = (v[r, s] * t) * sinc1[j]
+                dx[r, s] = gx - arc * cos1[j]
+                dy[r, s] = gy - arc * sin1[j]
     # The pairs within reach, rows ascending (np.nonzero's order).
     reach_cap = dist_max + _CULL_MARGIN
     n_pairs = 0
@@ -261,7 +254,7 @@ def _choose(  # noqa: PLR0917  # pragma: no cover - compiled
     m = distance.shape[1]
     per_row = np.full(rows * s_count, np.inf)
     for c in range(cell.shape[0]):
-        near = _minimum((delta[c] - gamma[c]) % _TWO_PI, (delta[c] + gamma[c]) % _TWO_PI)
+        near = _minimum(_mod(delta[c] - gamma[c], _TWO_PI), _mod(delta[c] + gamma[c], _TWO_PI))
         length = near * rho[c] if hit[c] else np.inf
         per_row[cell[c]] = _minimum(per_row[cell[c]], length)
     dist = np.empty((rows, s_count))
@@ -275,7 +268,7 @@ def _choose(  # noqa: PLR0917  # pragma: no cover - compiled
             d = _minimum(d, dist_max) if moving[r, s] else dist_max
             dist[r, s] = d
             err = bearing_to_goal[r, s] - omega[r, s] * t
-            err = abs((abs(err) + _PI) % _TWO_PI - _PI)
+            err = abs(_mod(abs(err) + _PI, _TWO_PI) - _PI)
             heading = 1.0 - err / _PI
             vs = v[r, s]
             velocity = vs / v0

@@ -25,6 +25,7 @@ import numpy as np
 from fuzzynav import kernels
 from fuzzynav.controllers.batched import BatchCommand, BatchObservation
 from fuzzynav.controllers.vfh import _QUANTUM
+from fuzzynav.fast._npmath import mod as _mod
 
 if TYPE_CHECKING:
     from fuzzynav.controllers.batched_vfh import BatchVectorFieldHistogram
@@ -37,7 +38,7 @@ _PI = math.pi
 @numba.njit(cache=True, error_model="numpy")
 def _circular(a: float, b: float, n: float) -> float:  # pragma: no cover - compiled
     """``min(|a - b| mod n, n - |a - b| mod n)``, as ``batched_vfh._circular``."""
-    diff = abs(a - b) % n
+    diff = _mod(abs(a - b), n)
     other = n - diff
     return diff if diff <= other else other
 
@@ -46,7 +47,7 @@ def _circular(a: float, b: float, n: float) -> float:  # pragma: no cover - comp
 def _signed(c: float, n: float) -> float:  # pragma: no cover - compiled
     """:func:`fuzzynav.controllers.vfh.signed_sector` of one position."""
     half = n / 2.0
-    return (c + half) % n - half
+    return _mod(c + half, n) - half
 
 
 @numba.njit(cache=True, error_model="numpy")
@@ -178,13 +179,13 @@ def _step(  # noqa: PLR0917  # pragma: no cover - compiled
                 wide = size > s_max
                 c_r = _signed(k_r + s_max / 2.0, nf)
                 c_l = _signed(k_l - s_max / 2.0, nf)
-                width = (c_l - c_r) % nf
+                width = _mod(c_l - c_r, nf)
                 cand[count] = c_r if wide else _signed((k_r + k_l) / 2.0, nf)
                 count += 1
                 if wide:
                     cand[count] = c_l
                     count += 1
-                    if (k_t - c_r) % nf <= width and (c_l - k_t) % nf <= width:
+                    if _mod(k_t - c_r, nf) <= width and _mod(c_l - k_t, nf) <= width:
                         cand[count] = k_t
                         count += 1
         if count == 0:
