@@ -8,10 +8,12 @@ as ``(x, 2 y_s - y, -theta)`` with ``omega -> -omega``, to ``1e-9`` along the wh
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Iterator
 
 import numpy as np
 import pytest
 
+from fuzzynav import kernels
 from fuzzynav.controllers.registry import make_controller
 from fuzzynav.scenarios.loader import load_scenario
 from fuzzynav.scenarios.model import Circle, Scenario
@@ -69,9 +71,22 @@ def test_the_mirrored_world_gives_the_mirrored_path(name: str, params: dict[str,
         np.testing.assert_allclose(two.v, one.v, rtol=0, atol=TOLERANCE, err_msg=where)
 
 
+@pytest.fixture(params=["numpy", "numba"])
+def backend(request: pytest.FixtureRequest) -> Iterator[str]:
+    """Each kernel backend in turn (``fuzzynav.kernels``; numba from the extra ``fast``)."""
+    if request.param == "numba":
+        pytest.importorskip("numba", reason="make test installs fuzzynav[fast]")
+    kernels.use(request.param)
+    try:
+        yield request.param
+    finally:
+        kernels.use("numpy")
+
+
 @pytest.mark.parametrize("name", sorted(SLOW))
-def test_the_batched_twin_gives_the_mirrored_path(name: str) -> None:
-    """The batched dwa and vfh (as the bench runs them), in 8 random worlds at once."""
+def test_the_batched_twin_gives_the_mirrored_path(name: str, backend: str) -> None:
+    """The batched dwa and vfh (as the bench runs them), in 8 random worlds at once, with
+    numpy and with the compiled twins."""
     from fuzzynav.sim.batch import simulate_batch
 
     worlds = random_worlds(8)
@@ -126,3 +141,19 @@ def test_an_obstacle_exactly_on_the_line(name: str, params: str) -> None:
         early = np.asarray(trajectory.t) < 5.0
         assert np.abs(y[early]).max() < 1e-6  # held for seconds
         assert np.abs(y).max() > 0.1  # then left
+
+
+@pytest.mark.parametrize("name", sorted(SLOW))
+def test_the_batched_twins_break_the_tie_on_the_line(name: str, backend: str) -> None:
+    """The symmetric world above, batched (with numpy and with the compiled twins): the
+    exact symmetry holds until the documented tie rule turns right, as in the single run."""
+    from fuzzynav.sim.batch import simulate_batch
+
+    scenario = dataclasses.replace(load_scenario("paper/c"), obstacles=(Circle(2.0, 0.0, 0.3),))
+    (trajectory,) = simulate_batch([scenario], make_controller(name))
+    assert trajectory.outcome == SYMMETRIC[(name, "")]
+    y, omega = np.asarray(trajectory.y), np.asarray(trajectory.omega)
+    first = int(np.flatnonzero(omega != 0.0)[0])
+    assert np.all(y[: first + 1] == 0.0)
+    assert np.sign(omega[first]) == FIRST_TURN[name]
+    assert np.abs(y).max() > 0.1
