@@ -12,6 +12,17 @@ the 99th percentile per step [ms]. The target (issue 5) is <= 1 ms per step; Pyt
 ``dynamic_window_approach.py`` takes about 22 ms per step on this machine (issue 5's
 figure, not re-measured here).
 
+Batched (issue 12): the observations of a batched ``dwa`` and ``vfh`` run on worlds 0..N-1
+of seed 0 (``--batch-worlds``, default 50) are recorded once; then each step's command is
+timed with the numpy path and with the compiled twin (``fuzzynav.fast``, extra ``fast``),
+interleaved, in ``--rounds`` rounds: ms per step and us per robot-step (a row of the
+batch). Compile time: the twins' first call in a fresh process with an empty numba cache,
+and with the cache filled.
+
+Bench: ``fuzzynav bench --worlds N --seed 0 --controllers dwa,vfh --jobs 1`` in a fresh
+process per backend (``--bench-worlds``, default 100; 0 skips it), wall time per
+controller from its ``timing.csv``, and whether the two ``results.csv`` are the same bytes.
+
 Generator: ``generate_world`` for worlds 0..499 of seed 0 with 8 circles, worlds per second
 (median over rounds), and the same for the whole ``fuzzynav worlds --n 1000`` pipeline
 (generation, TOML text, files) into a temporary directory.
@@ -22,21 +33,31 @@ Writes ``benchmarks/results/dwa.md``.
 from __future__ import annotations
 
 import argparse
+import copy
+import hashlib
 import os
 import platform
 import statistics
+import subprocess
+import sys
 import tempfile
 import time
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
 
 from fuzzynav.controllers.base import Observation
+from fuzzynav.controllers.batched import BatchObservation, batch_controller
+from fuzzynav.controllers.batched_dwa import _numpy_command as dwa_numpy
+from fuzzynav.controllers.batched_vfh import _numpy_command as vfh_numpy
 from fuzzynav.controllers.dwa import DynamicWindow
+from fuzzynav.controllers.registry import make_controller
 from fuzzynav.perception import OraclePerception
 from fuzzynav.scenarios.loader import load_scenario
 from fuzzynav.scenarios.model import Scenario
 from fuzzynav.sim import simulate
+from fuzzynav.sim.batch import simulate_batch
 from fuzzynav.worlds import WorldSpec, generate_world
 
 RESULTS = Path(__file__).resolve().parent / "results" / "dwa.md"
@@ -98,6 +119,129 @@ def bench_dwa(rounds: int) -> list[str]:
     return lines
 
 
+def recorded_batch(name: str, worlds: int) -> list[BatchObservation]:
+    """Every observation of a numpy batched run of ``name`` on worlds 0.. of seed 0."""
+    scenarios = [generate_world(WorldSpec(), 0, i).scenario for i in range(worlds)]
+    out: list[BatchObservation] = []
+    simulate_batch(scenarios, make_controller(name), observed=lambda k, ids, o: out.append(o))
+    return out
+
+
+def bench_batched(rounds: int, worlds: int) -> list[str]:
+    """ms per step and us per robot-step of the batched dwa and vfh, numpy and numba."""
+    from fuzzynav.fast.dwa import batch_command as dwa_numba
+    from fuzzynav.fast.vfh import batch_command as vfh_numba
+
+    paths: dict[str, tuple[Callable[..., object], Callable[..., object]]] = {
+        "dwa": (dwa_numpy, dwa_numba),
+        "vfh": (vfh_numpy, vfh_numba),
+    }
+    lines = [
+        f"Batched, {worlds} worlds of seed 0 (every step of the numpy run, replayed):",
+        "",
+        "| controller | steps | robot-steps | numpy ms/step | numba ms/step "
+        "| numpy us/robot-step | numba us/robot-step | ratio |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    clock = time.perf_counter
+    for name, (slow, fast) in paths.items():
+        steps = recorded_batch(name, worlds)
+        robot_steps = sum(o.rows for o in steps)
+        fresh = batch_controller(make_controller(name))
+        fresh.reset(worlds)
+        fast(copy.deepcopy(fresh), steps[0])  # compile (or load the cache) first
+        totals: dict[str, list[float]] = {"numpy": [], "numba": []}
+        for _ in range(rounds):
+            for label, impl in (("numpy", slow), ("numba", fast)):
+                controller = copy.deepcopy(fresh)
+                tic = clock()
+                for obs in steps:
+                    impl(controller, obs)
+                totals[label].append(clock() - tic)
+        a, b = statistics.median(totals["numpy"]), statistics.median(totals["numba"])
+        lines.append(
+            f"| {name} | {len(steps)} | {robot_steps} | {a / len(steps) * 1e3:.3f} "
+            f"| {b / len(steps) * 1e3:.3f} | {a / robot_steps * 1e6:.1f} "
+            f"| {b / robot_steps * 1e6:.1f} | {a / b:.1f}x |"
+        )
+    return lines
+
+
+_COMPILE = """
+import time, tempfile, os
+from fuzzynav.controllers.registry import make_controller
+from fuzzynav.sim.batch import simulate_batch
+from fuzzynav.worlds import WorldSpec, generate_world
+from fuzzynav import kernels
+kernels.use("numba")
+scenario = generate_world(WorldSpec(), 0, 0).scenario
+for name in ("dwa", "vfh"):
+    tic = time.perf_counter()
+    simulate_batch([scenario], make_controller(name), progress=None)
+    print(name, time.perf_counter() - tic)
+"""
+
+
+def bench_compile() -> list[str]:
+    """Seconds for a one-world batched episode in a fresh process: empty cache, filled."""
+    rows = ["| twin | first episode, empty numba cache [s] | with the cache filled [s] |"]
+    rows.append("|---|---|---|")
+    with tempfile.TemporaryDirectory() as cache:
+        env = {**os.environ, "NUMBA_CACHE_DIR": cache}
+        runs = []
+        for _ in range(2):
+            done = subprocess.run(
+                [sys.executable, "-c", _COMPILE],
+                env=env,
+                capture_output=True,
+                text=True,
+                check=True,
+            )
+            runs.append(dict(line.split() for line in done.stdout.splitlines()))
+    for name in ("dwa", "vfh"):
+        rows.append(f"| {name} | {float(runs[0][name]):.1f} | {float(runs[1][name]):.1f} |")
+    return rows
+
+
+_BENCH = """
+import sys
+from fuzzynav import kernels
+from fuzzynav.cli import main
+kernels.use(sys.argv[1])
+sys.exit(main(sys.argv[2:]))
+"""
+
+
+def bench_cli(worlds: int) -> list[str]:
+    """``fuzzynav bench`` of dwa, then of vfh, in a fresh process per backend."""
+    lines = [
+        f"`fuzzynav bench --worlds {worlds} --seed 0 --controllers C --jobs 1 --no-plots`, "
+        "in a fresh process after `fuzzynav.kernels.use(backend)` (numba cache filled):",
+        "",
+        "| controller | numpy s | numba s | ratio | results.csv the same bytes |",
+        "|---|---|---|---|---|",
+    ]
+    subprocess.run([sys.executable, "-c", _COMPILE], capture_output=True, check=True)  # warm
+    with tempfile.TemporaryDirectory() as tmp:
+        for name in ("dwa", "vfh"):
+            wall, digest = {}, {}
+            for backend in ("numpy", "numba"):
+                out = Path(tmp) / f"{name}-{backend}"
+                argv = ["bench", "--worlds", str(worlds), "--seed", "0", "--controllers", name]
+                argv += ["--jobs", "1", "--no-plots", "--quiet", "--out", str(out)]
+                tic = time.perf_counter()
+                subprocess.run([sys.executable, "-c", _BENCH, backend, *argv], check=True)
+                wall[backend] = time.perf_counter() - tic
+                data = (out / "results.csv").read_bytes()
+                digest[backend] = hashlib.md5(data).hexdigest()
+            same = "yes" if digest["numpy"] == digest["numba"] else "NO"
+            lines.append(
+                f"| {name} | {wall['numpy']:.1f} | {wall['numba']:.1f} "
+                f"| {wall['numpy'] / wall['numba']:.1f}x | {same} (`{digest['numpy']}`) |"
+            )
+    return lines
+
+
 def bench_generator(rounds: int) -> list[str]:
     from fuzzynav.cli import _Parser
     from fuzzynav.cli import worlds as worlds_cli
@@ -127,6 +271,8 @@ def bench_generator(rounds: int) -> list[str]:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--rounds", type=int, default=5)
+    parser.add_argument("--batch-worlds", type=int, default=50)
+    parser.add_argument("--bench-worlds", type=int, default=100)
     args = parser.parse_args()
     load = os.getloadavg()[0]
     machine = f"{platform.processor() or platform.machine()}, {os.cpu_count()} cores, " + (
@@ -140,6 +286,14 @@ def main() -> None:
             f"Machine: {machine}; median of {args.rounds} rounds.",
             "",
             *bench_dwa(args.rounds),
+            "",
+            *bench_batched(args.rounds, args.batch_worlds),
+            "",
+            "Compile time (a fresh process, one-world episode):",
+            "",
+            *bench_compile(),
+            "",
+            *(bench_cli(args.bench_worlds) if args.bench_worlds else []),
             "",
             *bench_generator(max(1, args.rounds // 2)),
             "",
