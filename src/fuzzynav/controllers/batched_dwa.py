@@ -195,8 +195,10 @@ def _numpy_command(self: BatchDynamicWindow, observation: BatchObservation) -> B
     any_ok = admissible.any(axis=1)
     w = self._n_w
     away = away_side(o.obstacle_distance, o.obstacle_radius, o.obstacle_bearing, o.obstacle_mask)
-    brake = pick_best(dist[:, :w], v[:, :w], omega[:, :w], away)
-    best = np.where(any_ok, pick_best(score, v, omega, away), brake)
+    best = pick_best(score, v, omega, away)
+    stuck = ~any_ok  # none admissible: brake (rows are independent: only those rows)
+    if stuck.any():
+        best[stuck] = pick_best(dist[stuck, :w], v[stuck, :w], omega[stuck, :w], away[stuck])
     r = np.arange(o.rows)
     internals = {
         "dist": dist[r, best],
