@@ -43,7 +43,7 @@ def mod(a: float, b: float) -> float:  # pragma: no cover - compiled
             return a - b
     elif a > -b:
         return a + b
-    m = np.fmod(a, b)
+    m: float = np.fmod(a, b)
     if m != 0.0:
         if (b < 0.0) != (m < 0.0):
             m += b
