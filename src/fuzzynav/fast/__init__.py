@@ -14,13 +14,11 @@ __all__ = ["install"]
 
 #: The submodules of twins, each with a ``register()``.
 AREAS: tuple[str, ...] = (
-AREAS: tuple[str, ...] = (
     "rays",  # fuzzynav.fast.rays: the batched sensor perception
     "fuzzy",  # fuzzynav.fast.fuzzy: the Mamdani engine's batched evaluation
     "controllers",  # fuzzynav.fast.controllers: the batched controllers' column loops
     "dwa",  # fuzzynav.fast.dwa: the batched dynamic window
     "vfh",  # fuzzynav.fast.vfh: the batched vector field histogram
-)
 )
 
 
