@@ -12,6 +12,9 @@ FZSTAMP := $(FZVENV)/.installed
 # pyrvo (RVO2's C++ ORCA), the independent check of the crowd model (docs/dynamic.md).
 RVOVENV  := .venv-rvo
 RVOSTAMP := $(RVOVENV)/.installed
+# PySocialForce, the independent check of the social-force crowd (docs/dynamic.md).
+SFVENV  := .venv-sf
+SFSTAMP := $(SFVENV)/.installed
 # IR-SIM, the simulator the benchmarks compare with, also gets its own venv.
 IRVENV  := .venv-irsim
 IRSTAMP := $(IRVENV)/.installed
@@ -63,6 +66,11 @@ $(RVOSTAMP):
 	$(RVOVENV)/bin/python $(PIP) --no-deps 'pyrvo==0.4.3'  # its ir-sim requirement is not needed to run it
 	touch $(RVOSTAMP)
 
+$(SFSTAMP):
+	$(PYTHON) -m venv $(SFVENV)
+	$(SFVENV)/bin/python $(PIP) 'pysocialforce==1.1.2'
+	touch $(SFSTAMP)
+
 $(IRSTAMP):
 	$(PYTHON) -m venv $(IRVENV)
 	$(IRVENV)/bin/python $(PIP) 'ir-sim==2.12.0'
@@ -98,8 +106,9 @@ demo: $(STAMP)
 	$(BIN)/python examples/engine_demo.py
 
 ## test: the whole test suite
-test: $(STAMP) $(FLSTAMP) $(FZSTAMP) $(ROSEXTRA) $(ROSSTAMP) $(RVOSTAMP)
+test: $(STAMP) $(FLSTAMP) $(FZSTAMP) $(ROSEXTRA) $(ROSSTAMP) $(RVOSTAMP) $(SFSTAMP)
 	FUZZYNAV_RVO_PYTHON=$(abspath $(RVOVENV))/bin/python \
+	FUZZYNAV_SF_PYTHON=$(abspath $(SFVENV))/bin/python \
 	FUZZYNAV_FUZZYLITE_PYTHON=$(abspath $(FLVENV))/bin/python \
 	FUZZYNAV_FUZZYLAB_PYTHON=$(abspath $(FZVENV))/bin/python \
 	FUZZYNAV_ROS_PYTHON=$(abspath $(ROSVENV))/bin/python $(BIN)/python -m pytest \

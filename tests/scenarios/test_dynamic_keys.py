@@ -82,7 +82,7 @@ def test_bad_motion_keys_are_refused_in_one_line(extra: str, expected: str) -> N
 @pytest.mark.parametrize(
     ("crowd", "expected"),
     [
-        ('model = "social"', "[crowd].model: expected one of: orca, got"),
+        ('model = "helbing"', "[crowd].model: expected one of: orca, social, got"),
         ("agents = 2.5", "[crowd].agents: expected an integer, got 2.5"),
         ("agents = -1", "[crowd].agents: expected a number >= 0, got -1"),
         ("agents = 100000", "[crowd].agents: expected at most 500, got 100000"),

@@ -6,7 +6,7 @@
                    [--jobs J] [--resume] [--obstacles K] [--chunk-size C] [--no-plots]
                    [--perception oracle|sonar|lidar] [--faults SPEC] [--stuck on|off]
                    [--scheduler local:N|tcp://HOST:PORT]
-                   [--dynamic K] [--motion mixed|linear|waypoints|crowd]
+                   [--dynamic K] [--motion mixed|linear|waypoints|crowd|social]
                    [--bag-dir DIR [--bag-storage mcap|db3] [--ros-distro NAME]]
 
 Writes ``results.csv``, ``timing.csv``, ``summary.csv``, ``summary.md`` and
@@ -109,7 +109,7 @@ def register(sub: Any) -> None:
     )
     parser.add_argument(
         "--motion",
-        choices=("mixed", "linear", "waypoints", "crowd"),
+        choices=("mixed", "linear", "waypoints", "crowd", "social"),
         default="mixed",
         help="their kind with --dynamic (mixed: each drawn from the three)",
     )

@@ -126,7 +126,7 @@ class BenchConfig:
             (:meth:`fuzzynav.sensors.Faults.describe`), ``"none"`` for none.
         stuck: whether the no-progress rule ends episodes (``--stuck on|off``).
         dynamic: moving obstacles added to each world (``--dynamic K``; docs/dynamic.md).
-        motion: their kind (``--motion mixed|linear|waypoints|crowd``).
+        motion: their kind (``--motion mixed|linear|waypoints|crowd|social``).
         family: the world family (:mod:`fuzzynav.worlds.families`; ``--family``); stored in
             ``bench.json`` only when not ``circles``, so older benches resume as they were.
     """

@@ -27,9 +27,17 @@ from numpy.typing import NDArray
 
 from fuzzynav.errors import InputValueError
 from fuzzynav.motion.orca import orca_velocities
+from fuzzynav.motion.social import SocialParams, social_step
 from fuzzynav.scenarios.model import Circle, CrowdSpec, Scenario
 
-__all__ = ["CrowdRollout", "place_agents", "preferred_velocity", "rollout"]
+__all__ = [
+    "CrowdRollout",
+    "CrowdState",
+    "place_agents",
+    "preferred_velocity",
+    "rollout",
+    "social_params",
+]
 
 FloatArray = NDArray[np.float64]
 
@@ -155,11 +163,12 @@ def rollout(scenarios: Sequence[Scenario]) -> CrowdRollout:
     """
     keys = [_key(s) if s.crowd is not None and s.crowd.agents else None for s in scenarios]
     todo = [i for i, key in enumerate(keys) if key is not None and key not in _MEMO]
-    if todo:
-        fresh = _rollout([scenarios[i] for i in todo])
-        if len(_MEMO) + len(todo) > _MEMO_SIZE:
-            _MEMO.clear()
-        for q, i in enumerate(todo):
+    if todo and len(_MEMO) + len(todo) > _MEMO_SIZE:
+        _MEMO.clear()
+    for model in sorted({scenarios[i].crowd.model for i in todo}):  # type: ignore[union-attr]
+        group = [i for i in todo if scenarios[i].crowd.model == model]  # type: ignore[union-attr]
+        fresh = _rollout([scenarios[i] for i in group])
+        for q, i in enumerate(group):
             n = scenarios[i].crowd.agents  # type: ignore[union-attr]
             steps = math.ceil(scenarios[i].time_limit / fresh.dt[q]) + 2
             _MEMO[keys[i]] = (  # type: ignore[index]
@@ -186,62 +195,194 @@ def rollout(scenarios: Sequence[Scenario]) -> CrowdRollout:
     return CrowdRollout(samples, dt, radius, mask)
 
 
-def _rollout(scenarios: Sequence[Scenario]) -> CrowdRollout:
-    """:func:`rollout` without the memo."""
-    e = len(scenarios)
-    specs = [s.crowd for s in scenarios]
-    k = max((c.agents for c in specs if c is not None), default=0)
-    statics = [tuple(c for c in s.obstacles if not c.moving) for s in scenarios]
-    n_static = max((len(st) for st in statics), default=0)
-    a = k + n_static
-    pos = np.zeros((e, a, 2))
-    target = np.zeros((e, a, 2))
-    home = np.zeros((e, a, 2))
-    radius = np.zeros((e, a))
-    speed = np.zeros((e, a))
-    active = np.zeros((e, a), dtype=bool)
-    mover = np.zeros((e, a), dtype=bool)
-    dt = np.ones(e)
-    tau = np.ones(e)
-    reach = np.ones(e)
-    neighbors = np.ones(e, dtype=np.intp)
-    steps = 0
-    for i, (s, c) in enumerate(zip(scenarios, specs, strict=True)):
-        for j, circle in enumerate(statics[i]):
-            pos[i, k + j] = circle.x, circle.y
-            radius[i, k + j] = circle.radius
-            active[i, k + j] = True
-        if c is None or c.agents == 0:
-            continue
-        robot = (s.start.x, s.start.y, s.goal.x, s.goal.y, s.robot.radius)
-        try:
-            starts, turns = place_agents(c, statics[i], robot)
-        except InputValueError as exc:
-            raise InputValueError(f"{s.source or s.name}: {exc}") from None
-        n = c.agents
-        pos[i, :n], home[i, :n], target[i, :n] = starts, starts, turns
-        radius[i, :n] = c.radius
-        speed[i, :n] = c.speed
-        active[i, :n] = mover[i, :n] = True
-        dt[i], tau[i], reach[i] = c.dt, c.time_horizon, c.neighbor_dist
-        neighbors[i] = c.max_neighbors
-        steps = max(steps, math.ceil(s.time_limit / c.dt) + 1)
-    samples = np.zeros((e, steps + 1, k, 2))
-    samples[:, 0] = pos[:, :k]
-    vel = np.zeros((e, a, 2))
-    cooperative = mover.copy()
-    for step in range(steps):
-        near = np.hypot(*(target - pos).transpose(2, 0, 1)) < ARRIVED
+def social_params(specs: Sequence[CrowdSpec | None]) -> SocialParams:
+    """The social-force parameters of each episode ``(E,)`` (defaults where no crowd)."""
+    base = CrowdSpec()
+    got = [c if c is not None else base for c in specs]
+
+    def col(name: str) -> FloatArray:
+        return np.array([float(getattr(c, name)) for c in got], dtype=np.float64)
+
+    return SocialParams(
+        tau=col("relaxation_time"),
+        repulsion=col("repulsion"),
+        repulsion_range=col("repulsion_range"),
+        step_time=col("step_time"),
+        wall_repulsion=col("wall_repulsion"),
+        wall_range=col("wall_range"),
+        cos_view=np.cos(np.deg2rad(col("view_angle"))),
+        out_of_view=col("out_of_view"),
+        max_speed_factor=col("max_speed_factor"),
+    )
+
+
+class CrowdState:
+    """The live state of the crowds of ``E`` episodes, advanced one update at a time.
+
+    Columns ``0 .. K-1`` are the agents; ORCA also gets the static circles as columns
+    ``K ..`` (non-cooperative neighbours), the social-force model gets them as boundaries.
+    A reactive crowd gets the robot as one more column (its last column): an agent that
+    does not move by itself, whose position and velocity the loop sets (:meth:`step`'s
+    ``robot``). :func:`rollout` is this state stepped to the time limit with no robot.
+    """
+
+    def __init__(self, scenarios: Sequence[Scenario], robot: bool = False) -> None:
+        e = len(scenarios)
+        specs = [s.crowd for s in scenarios]
+        models = {c.model for c in specs if c is not None and c.agents}
+        if len(models) > 1:
+            raise InputValueError(f"crowd: one model per batch, got {sorted(models)}")
+        self.model = models.pop() if models else "orca"
+        k = max((c.agents for c in specs if c is not None), default=0)
+        statics = [tuple(c for c in s.obstacles if not c.moving) for s in scenarios]
+        n_static = max((len(st) for st in statics), default=0)
+        orca = self.model == "orca"
+        a = k + (n_static if orca else 0) + (1 if robot else 0)
+        self.k = k
+        self.robot_col = a - 1 if robot else -1
+        self.pos = np.zeros((e, a, 2))
+        self.vel = np.zeros((e, a, 2))
+        self.target = np.zeros((e, a, 2))
+        self.home = np.zeros((e, a, 2))
+        self.radius = np.zeros((e, a))
+        self.speed = np.zeros((e, a))
+        self.active = np.zeros((e, a), dtype=bool)
+        self.mover = np.zeros((e, a), dtype=bool)
+        self.dt = np.ones(e)
+        self.tau = np.ones(e)
+        self.reach = np.ones(e)
+        self.neighbors = np.ones(e, dtype=np.intp)
+        self.cx = np.zeros((e, 0 if orca else n_static))
+        self.cy = np.zeros_like(self.cx)
+        self.cr = np.zeros_like(self.cx)
+        self.cmask = np.zeros(self.cx.shape, dtype=bool)
+        for i, (s, c) in enumerate(zip(scenarios, specs, strict=True)):
+            for j, circle in enumerate(statics[i]):
+                if orca:
+                    self.pos[i, k + j] = circle.x, circle.y
+                    self.radius[i, k + j] = circle.radius
+                    self.active[i, k + j] = True
+                else:
+                    self.cx[i, j], self.cy[i, j], self.cr[i, j] = circle.x, circle.y, circle.radius
+                    self.cmask[i, j] = True
+            if robot:
+                self.pos[i, -1] = s.start.x, s.start.y
+                self.radius[i, -1] = s.robot.radius
+                self.speed[i, -1] = s.robot.v_max
+                self.active[i, -1] = True
+            if c is None or c.agents == 0:
+                continue
+            where = (s.start.x, s.start.y, s.goal.x, s.goal.y, s.robot.radius)
+            try:
+                starts, turns = place_agents(c, statics[i], where)
+            except InputValueError as exc:
+                raise InputValueError(f"{s.source or s.name}: {exc}") from None
+            n = c.agents
+            self.pos[i, :n], self.home[i, :n], self.target[i, :n] = starts, starts, turns
+            self.radius[i, :n] = c.radius
+            self.speed[i, :n] = c.speed
+            self.active[i, :n] = self.mover[i, :n] = True
+            self.dt[i], self.tau[i], self.reach[i] = c.dt, c.time_horizon, c.neighbor_dist
+            self.neighbors[i] = c.max_neighbors
+        self.social = social_params(specs)
+
+    def step(self, rows: NDArray[np.intp] | None = None, robot: FloatArray | None = None) -> None:
+        """One update of the episodes ``rows`` (default all), every agent at once.
+
+        Args:
+            rows: the episodes to advance.
+            robot: ``(r, 4)``: the robot's ``x, y, vx, vy`` in each row (reactive crowds).
+        """
+        if rows is None:
+            rows = np.arange(self.pos.shape[0])
+        pos, vel, target, home = (arr[rows] for arr in (self.pos, self.vel, self.target, self.home))
+        mover = self.mover[rows]
+        if robot is not None and self.robot_col >= 0:
+            pos[:, -1], vel[:, -1] = robot[:, :2], robot[:, 2:]
+        # Pushed by its neighbours, a social-force agent may hover a few centimetres off
+        # its target for good: it turns back within its own radius of it.
+        arrived = ARRIVED if self.model == "orca" else np.maximum(self.radius[rows], ARRIVED)
+        near = np.hypot(*(target - pos).transpose(2, 0, 1)) < arrived
         swap = near & mover
         if swap.any():
             back = target[swap].copy()
             target[swap] = home[swap]
             home[swap] = back
+        dt = self.dt[rows]
+        speed = self.speed[rows]
         pref = preferred_velocity(pos, target, speed, dt[:, None])
         pref[~mover] = 0.0
-        vel = orca_velocities(
-            pos, vel, pref, radius, speed, active, cooperative, dt, tau, reach, neighbors
-        )
-        pos = pos + vel * dt[:, None, None]
-        samples[:, step + 1] = pos[:, :k]
-    return CrowdRollout(samples, dt, radius[:, :k], mover[:, :k])
+        if self.model == "orca":
+            cooperative = mover
+            vel = orca_velocities(
+                pos,
+                vel,
+                pref,
+                self.radius[rows],
+                np.where(mover, speed, 0.0),
+                self.active[rows],
+                cooperative,
+                dt,
+                self.tau[rows],
+                self.reach[rows],
+                self.neighbors[rows],
+            )
+            if robot is not None and self.robot_col >= 0:
+                vel[:, -1] = robot[:, 2:]
+            pos = pos + vel * dt[:, None, None]
+            if robot is not None and self.robot_col >= 0:
+                pos[:, -1] = robot[:, :2]
+        else:
+            gap = target - pos
+            ux, uy, _ = _unit(gap[..., 0], gap[..., 1])
+            heading = np.stack((ux, uy), axis=-1)
+            if self.robot_col >= 0:  # the robot heads where it goes
+                rx, ry, _ = _unit(vel[:, -1, 0], vel[:, -1, 1])
+                heading[:, -1, 0], heading[:, -1, 1] = rx, ry
+            statics = (self.cx[rows], self.cy[rows], self.cr[rows], self.cmask[rows])
+            params = SocialParams(*(getattr(self.social, f)[rows] for f in _FIELDS))
+            pos, vel = social_step(
+                pos,
+                vel,
+                pref,
+                heading,
+                self.active[rows],
+                mover,
+                self.radius[rows],
+                speed,
+                statics,
+                params,
+                dt,
+            )
+        self.pos[rows], self.vel[rows] = pos, vel
+        self.target[rows], self.home[rows] = target, home
+
+
+_FIELDS = tuple(SocialParams.__dataclass_fields__)
+
+
+def _unit(x: FloatArray, y: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
+    n = np.hypot(x, y)
+    safe = np.where(n > 0.0, n, 1.0)
+    return np.where(n > 0.0, x / safe, 0.0), np.where(n > 0.0, y / safe, 0.0), n
+
+
+def _rollout(scenarios: Sequence[Scenario]) -> CrowdRollout:
+    """:func:`rollout` without the memo."""
+    state = CrowdState(scenarios)
+    steps = max(
+        (
+            math.ceil(s.time_limit / s.crowd.dt) + 1
+            for s in scenarios
+            if s.crowd is not None and s.crowd.agents
+        ),
+        default=0,
+    )
+    k = state.k
+    e = len(scenarios)
+    samples = np.zeros((e, steps + 1, k, 2))
+    samples[:, 0] = state.pos[:, :k]
+    for step in range(steps):
+        state.step()
+        samples[:, step + 1] = state.pos[:, :k]
+    return CrowdRollout(samples, state.dt, state.radius[:, :k], state.mover[:, :k])

@@ -18,8 +18,21 @@ from fuzzynav.scenarios.schema import Key, ScenarioError, Table, check_table, de
 
 __all__ = ["CROWD", "CROWD_MODELS", "crowd_spec", "moving_circle"]
 
-#: The crowd models ``[crowd] model`` accepts (the social-force model is not built).
-CROWD_MODELS = ("orca",)
+#: The crowd models ``[crowd] model`` accepts: ORCA and the social-force model.
+CROWD_MODELS = ("orca", "social")
+#: The social-force keys of ``[crowd]`` (``fuzzynav.motion.social``), each a number > 0 but
+#: ``step_time`` (>= 0) and ``out_of_view`` (in [0, 1]); ``view_angle`` in (0, 180].
+SOCIAL_KEYS = (
+    "relaxation_time",
+    "repulsion",
+    "repulsion_range",
+    "step_time",
+    "wall_repulsion",
+    "wall_range",
+    "view_angle",
+    "out_of_view",
+    "max_speed_factor",
+)
 
 CROWD = Table(
     (
@@ -33,6 +46,8 @@ CROWD = Table(
         Key("time_horizon", minimum=0.0),
         Key("neighbor_dist", minimum=0.0),
         Key("max_neighbors", minimum=1.0, strict=False),
+        Key("reactive", "section"),  # a boolean, checked by crowd_spec
+        *(Key(k, minimum=0.0, strict=k not in {"step_time", "out_of_view"}) for k in SOCIAL_KEYS),
     )
 )
 #: The most waypoints a loop may have.
@@ -160,7 +175,23 @@ def crowd_spec(source: str, raw: object, start: Pose, goal: Goal) -> CrowdSpec |
                 f"x_max > x_min and y_max > y_min, got {describe(region_raw)}"
             )
         region = (lo[0], lo[1], hi[0], hi[1])
+    reactive = raw.get("reactive", False)
+    if not isinstance(reactive, bool):
+        raise ScenarioError(
+            f"{source}: [crowd].reactive: expected true or false, got {describe(reactive)}"
+        )
     base = CrowdSpec()
+    social = {k: float(checked.get(k, getattr(base, k))) for k in SOCIAL_KEYS}
+    if social["view_angle"] > 180.0:
+        raise ScenarioError(
+            f"{source}: [crowd].view_angle: expected a number in (0, 180] (degrees), got "
+            f"{social['view_angle']:g}"
+        )
+    if social["out_of_view"] > 1.0:
+        raise ScenarioError(
+            f"{source}: [crowd].out_of_view: expected a number in [0, 1], got "
+            f"{social['out_of_view']:g}"
+        )
     return CrowdSpec(
         model=model,
         agents=agents,
@@ -172,4 +203,6 @@ def crowd_spec(source: str, raw: object, start: Pose, goal: Goal) -> CrowdSpec |
         time_horizon=float(checked.get("time_horizon", base.time_horizon)),
         neighbor_dist=float(checked.get("neighbor_dist", base.neighbor_dist)),
         max_neighbors=neighbors,
+        reactive=reactive,
+        **social,
     )

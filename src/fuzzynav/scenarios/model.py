@@ -54,7 +54,8 @@ class CrowdSpec:
     """A crowd of circular agents that avoid each other (``[crowd]``, ``docs/dynamic.md``).
 
     Attributes:
-        model: ``"orca"`` (reciprocal velocity obstacles, van den Berg et al. 2011).
+        model: ``"orca"`` (reciprocal velocity obstacles, van den Berg et al. 2011) or
+            ``"social"`` (the social-force model, Helbing & Molnar 1995).
         agents: number of agents ``K``.
         seed: their start and turn-back points are drawn from ``default_rng(seed)``.
         radius: agent radius [m].
@@ -65,6 +66,11 @@ class CrowdSpec:
         time_horizon: ORCA's horizon for agent-agent avoidance [s].
         neighbor_dist: agents further than this [m] are ignored.
         max_neighbors: at most this many nearest neighbours are considered.
+        reactive: the agents also avoid the robot, seen as one more agent at its current
+            pose and velocity (``docs/dynamic.md``); ``False``: they ignore it.
+        relaxation_time .. max_speed_factor: the social-force parameters
+            (:class:`fuzzynav.motion.social.SocialParams`; ``view_angle`` is the half field
+            of view ``phi`` in degrees); ignored by ORCA, as ORCA's three are by it.
     """
 
     model: str = "orca"
@@ -77,6 +83,16 @@ class CrowdSpec:
     time_horizon: float = 2.0
     neighbor_dist: float = 3.0
     max_neighbors: int = 10
+    reactive: bool = False
+    relaxation_time: float = 0.5
+    repulsion: float = 2.1
+    repulsion_range: float = 0.3
+    step_time: float = 2.0
+    wall_repulsion: float = 10.0
+    wall_range: float = 0.2
+    view_angle: float = 100.0
+    out_of_view: float = 0.5
+    max_speed_factor: float = 1.3
 
 
 @dataclass(frozen=True, slots=True)

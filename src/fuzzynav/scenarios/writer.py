@@ -14,6 +14,7 @@ import os
 from collections.abc import Mapping
 from pathlib import Path
 
+from fuzzynav.scenarios.dynamic import SOCIAL_KEYS
 from fuzzynav.scenarios.loader import ROBOT_MODEL_KEYS
 from fuzzynav.scenarios.model import Circle, CrowdSpec, GridMap, Scenario
 from fuzzynav.scenarios.schema import ScenarioError
@@ -167,6 +168,10 @@ def _crowd(lines: list[str], crowd: CrowdSpec) -> None:
             "max_neighbors": int(crowd.max_neighbors),
         },
     )
+    if crowd.reactive:
+        lines.append("reactive = true")
+    if crowd.model == "social":  # ORCA files are written as before
+        lines += [f"{k} = {_value(f'[crowd].{k}', float(getattr(crowd, k)))}" for k in SOCIAL_KEYS]
     region = ", ".join(_value("[crowd].region", float(v)) for v in crowd.region)
     lines.append(f"region = [{region}]")
 

@@ -12,7 +12,9 @@ one's kind drawn uniformly from the three):
 * ``waypoints``: radius ``U[0.1, 0.25]`` m, a loop through 2-4 points uniform in the field
   (the first is its position at ``t = 0``), speed ``U[0.1, 0.3]`` m/s;
 * ``crowd``: the world gets a ``[crowd]`` (ORCA) of that many agents, radius 0.15 m, speed
-  0.3 m/s, in the field, its seed drawn from the stream.
+  0.3 m/s, in the field, its seed drawn from the stream;
+* ``social``: the same crowd driven by the social-force model (Helbing & Molnar's
+  parameters); not one of ``mixed``'s kinds, so ``mixed`` draws what it always drew.
 
 Every moving circle starts clear of the robot's start and goal (by ``r + r_robot + 0.3`` m)
 and of the static circles (by 0.05 m); where it goes later is its own business.
@@ -31,7 +33,7 @@ from fuzzynav.worlds.generator import GeneratedWorld, WorldSpec
 
 __all__ = ["MOTIONS", "add_moving_obstacles", "moving_rng"]
 
-MOTIONS = ("mixed", "linear", "waypoints", "crowd")
+MOTIONS = ("mixed", "linear", "waypoints", "crowd", "social")
 _KINDS = ("linear", "waypoints", "crowd")
 _TRIES = 1000
 
@@ -107,17 +109,19 @@ def add_moving_obstacles(
     )
     circles = list(scenario.obstacles)
     agents = 0
+    model = "social" if motion == "social" else "orca"
     for kind in kinds:
         if kind == "linear":
             circles.append(_linear(rng, scenario))
         elif kind == "waypoints":
             circles.append(_loop(rng, scenario, spec))
-        else:
+        else:  # crowd or social
             agents += 1
     crowd = None
     if agents:
         box = spec.box
         crowd = CrowdSpec(
+            model=model,
             agents=agents,
             seed=int(rng.integers(0, 2**31)),
             radius=0.15,
