@@ -196,7 +196,8 @@ def _dynamic_clearance(trajectory: Trajectory, scenario: Scenario) -> np.ndarray
     fixed = replace(fixed, crowd=None)
     x, y = trajectory.x, trajectory.y
     static = World.from_scenario(fixed).clearance(x, y, float(scenario.robot.radius))
-    return np.minimum(static, clearance_along(scenario, trajectory.t, x, y))
+    moving = clearance_along(scenario, trajectory.t, x, y, trajectory.theta, trajectory.v)
+    return np.minimum(static, moving)
 
 
 def compute_metrics(trajectory: Trajectory, scenario: Scenario) -> Metrics:

@@ -17,7 +17,7 @@ from dataclasses import replace
 import numpy as np
 from numpy.typing import NDArray
 
-from fuzzynav.motion.crowd import CrowdRollout, rollout
+from fuzzynav.motion.crowd import CrowdRollout, CrowdState, rollout
 from fuzzynav.scenarios.model import Circle, Scenario
 
 __all__ = ["MotionPlan", "clearance_along", "snapshot"]
@@ -54,15 +54,24 @@ class MotionPlan:
                     loops.append((i, j, c))
         self._linear = bool(np.any(self.vx) or np.any(self.vy))
         self._loops = _Loops(loops)
-        self._crowd: CrowdRollout | None = None
+        self._crowd: CrowdRollout | _Live | None = None
         self._crowd_cols: list[tuple[int, int, int]] = []
+        #: Whether a crowd avoids the robot: the loops then pass the robot's state to
+        #: :meth:`positions` (``robot``), and the crowd is stepped as the episode goes.
+        self.reactive = any(
+            s.crowd is not None and s.crowd.reactive and s.crowd.agents for s in scenarios
+        )
         if any(crowd):
-            self._crowd = rollout(scenarios)
+            self._crowd = _Live(scenarios) if self.reactive else rollout(scenarios)
             for i, s in enumerate(scenarios):
                 first = len(s.obstacles)
                 self._crowd_cols.append((i, first, crowd[i]))
                 self.radius[i, first : first + crowd[i]] = self._crowd.radius[i, : crowd[i]]
-            start = self._crowd.positions(np.zeros(n))
+            start = (
+                self._crowd.positions(np.zeros(n), None, None)
+                if isinstance(self._crowd, _Live)
+                else self._crowd.positions(np.zeros(n))
+            )
             for i, first, k in self._crowd_cols:
                 self.x0[i, first : first + k] = start[i, :k, 0]
                 self.y0[i, first : first + k] = start[i, :k, 1]
@@ -72,9 +81,18 @@ class MotionPlan:
         return cls(scenarios)
 
     def positions(
-        self, t: FloatArray, rows: NDArray[np.intp] | None = None
+        self,
+        t: FloatArray,
+        rows: NDArray[np.intp] | None = None,
+        robot: FloatArray | None = None,
     ) -> tuple[FloatArray, FloatArray]:
-        """Centres ``(r, m)`` [m] of the episodes ``rows`` (default all) at times ``t`` ``(r,)``."""
+        """Centres ``(r, m)`` [m] of the episodes ``rows`` (default all) at times ``t`` ``(r,)``.
+
+        A reactive crowd (:attr:`reactive`) is advanced to ``t`` (so ``rows`` must not
+        repeat and ``t`` must not go back); ``robot`` ``(r, 4)`` is the robot's ``x, y, vx,
+        vy`` that its updates before ``t`` see (the loops pass the pose of the latest control
+        instant and the velocity it set off with; ``None``: standing at its start).
+        """
         if rows is None:
             rows = np.arange(self.x0.shape[0])
         t = np.asarray(t, dtype=np.float64)
@@ -86,7 +104,11 @@ class MotionPlan:
         if self._loops.size:
             self._loops.write(x, y, rows, t)
         if self._crowd is not None:
-            at = self._crowd.positions(t, rows)
+            at = (
+                self._crowd.positions(t, rows, robot)
+                if isinstance(self._crowd, _Live)
+                else self._crowd.positions(t, rows)
+            )
             for e in np.unique(rows).tolist():
                 _, first, k = self._crowd_cols[e]
                 if k:
@@ -94,6 +116,51 @@ class MotionPlan:
                     x[sel, first : first + k] = at[sel, :k, 0]
                     y[sel, first : first + k] = at[sel, :k, 1]
         return x, y
+
+
+class _Live:
+    """A reactive crowd stepped as the episodes go (docs/dynamic.md).
+
+    Update ``i`` of episode ``e`` happens at ``i dt_e`` and moves the agents at constant
+    velocity to their positions at ``(i + 1) dt_e``; an update sees the robot as the loops
+    last passed it. Episodes whose crowd is not reactive get the robot's column switched
+    off (so they are the robot-blind crowd, stepped the same way).
+    """
+
+    def __init__(self, scenarios: Sequence[Scenario]) -> None:
+        self.state = CrowdState(scenarios, robot=True)
+        for i, s in enumerate(scenarios):
+            self.state.active[i, -1] = bool(s.crowd is not None and s.crowd.reactive)
+        k = self.state.k
+        self.k = k
+        self.radius = self.state.radius[:, :k]
+        self.prev = self.state.pos[:, :k].copy()
+        self.done = np.zeros(len(scenarios), dtype=np.intp)
+        start = np.array([(s.start.x, s.start.y) for s in scenarios], dtype=np.float64)
+        self.start = start.reshape(len(scenarios), 2)
+
+    def positions(
+        self, t: FloatArray, rows: NDArray[np.intp] | None, robot: FloatArray | None
+    ) -> FloatArray:
+        st = self.state
+        if rows is None:
+            rows = np.arange(st.pos.shape[0])
+        if robot is None:
+            robot = np.concatenate((self.start[rows], np.zeros((rows.shape[0], 2))), axis=1)
+        dt = st.dt[rows]
+        while True:
+            need = self.done[rows] * dt < t
+            if not need.any():
+                break
+            sel = rows[need]
+            self.prev[sel] = st.pos[sel, : self.k]
+            st.step(sel, robot[need])
+            self.done[sel] += 1
+        n = self.done[rows]
+        f = np.clip((t - (n - 1) * dt) / dt, 0.0, 1.0)
+        a = self.prev[rows]
+        b = st.pos[rows, : self.k]
+        return np.asarray(a + f[:, None, None] * (b - a), dtype=np.float64)
 
 
 class _Loops:
@@ -156,15 +223,38 @@ def snapshot(scenario: Scenario, plan: MotionPlan | None = None, t: float = 0.0)
     return replace(scenario, obstacles=circles, crowd=None)
 
 
-def clearance_along(scenario: Scenario, t: FloatArray, x: FloatArray, y: FloatArray) -> FloatArray:
+def clearance_along(  # noqa: PLR0917
+    scenario: Scenario,
+    t: FloatArray,
+    x: FloatArray,
+    y: FloatArray,
+    theta: FloatArray | None = None,
+    v: FloatArray | None = None,
+) -> FloatArray:
     """The moving obstacles' part of the clearance of the robot at ``(x, y)`` at times ``t``.
 
     ``min_j |p - c_j(t)| - r_j - r_robot`` over the moving circles and crowd agents of
-    ``scenario`` (``inf`` when there are none), each ``(T,)``.
+    ``scenario`` (``inf`` when there are none), each ``(T,)``. A reactive crowd is replayed
+    along the trajectory (``t`` its control instants, ``theta`` and the commands ``v``
+    needed; without them the robot is taken as standing still where it is).
     """
     plan = MotionPlan([scenario])
     t = np.asarray(t, dtype=np.float64)
-    cx, cy = plan.positions(t, np.zeros(t.shape[0], dtype=np.intp))
+    if plan.reactive:
+        one = np.zeros(1, dtype=np.intp)
+        heading = np.zeros_like(t) if theta is None else np.asarray(theta, dtype=np.float64)
+        speed = np.zeros_like(t) if v is None else np.asarray(v, dtype=np.float64)
+        cols = [plan.positions(t[:1], one)]
+        for k in range(1, t.shape[0]):
+            j = k - 1
+            state = np.array(
+                [[x[j], y[j], speed[j] * np.cos(heading[j]), speed[j] * np.sin(heading[j])]]
+            )
+            cols.append(plan.positions(t[k : k + 1], one, state))
+        cx = np.concatenate([c[0] for c in cols])
+        cy = np.concatenate([c[1] for c in cols])
+    else:
+        cx, cy = plan.positions(t, np.zeros(t.shape[0], dtype=np.intp))
     k = int(plan.counts[0])
     moving = np.array(
         [c.moving for c in scenario.obstacles] + [True] * (k - len(scenario.obstacles)),

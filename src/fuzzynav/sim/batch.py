@@ -398,7 +398,12 @@ class _Run:
         """``p`` (and a sensor ``observer``) with the obstacles where they are at ``t_k``."""
         if self.plan is None:
             return p
-        cx, cy = self.plan.positions(k * p.dt, ids)
+        seen = None
+        if self.plan.reactive and k:  # the robot at t_{k-1}, setting off at its command v
+            x, y, theta = self.pose[:, k - 1, ids]
+            v = self.command[0, k - 1, ids]
+            seen = np.stack((x, y, v * np.cos(theta), v * np.sin(theta)), axis=1)
+        cx, cy = self.plan.positions(k * p.dt, ids, seen)
         move = getattr(getattr(observer, "__self__", None), "move_circles", None)
         if move is not None:
             move(ids, cx, cy)

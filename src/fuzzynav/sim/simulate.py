@@ -149,7 +149,7 @@ def simulate(
     other_model = model.model != "unicycle"
     clearance = _footprint_clearance(scenario, world)
     track = None
-    if plan is not None:  # every obstacle centre at every t_k = k dt, computed at once
+    if plan is not None and not plan.reactive:  # every centre at every t_k = k dt, at once
         steps = np.arange(int(rules.max_steps) + 1)
         times = np.asarray(steps * dt, dtype=np.float64)
         track = plan.positions(times, np.zeros(steps.shape[0], dtype=np.intp))
@@ -212,9 +212,15 @@ def simulate(
         thetas.append(theta)
         v_prev, omega_prev = v, omega
         k += 1
-        if track is not None:  # the obstacles at t_k, for the checks and the next observation
-            world = move_world(world, track[0][k], track[1][k])
-            perceiver = move_perceiver(perceiver, track[0][k], track[1][k])
+        if plan is not None:  # the obstacles at t_k, for the checks and the next observation
+            if track is not None:
+                cx, cy = track[0][k], track[1][k]
+            else:  # a reactive crowd sees the robot at t_{k-1}, setting off at v
+                seen = [xs[-2], ys[-2], v * math.cos(thetas[-2]), v * math.sin(thetas[-2])]
+                at = plan.positions(np.array([k * dt]), np.zeros(1, np.intp), np.array([seen]))
+                cx, cy = at[0][0], at[1][0]
+            world = move_world(world, cx, cy)
+            perceiver = move_perceiver(perceiver, cx, cy)
             clearance = _footprint_clearance(scenario, world)
         outcome = outcome_at(k)
         if progress is not None and k % PROGRESS_EVERY == 0:
