@@ -244,15 +244,15 @@ def clearance_along(  # noqa: PLR0917
         one = np.zeros(1, dtype=np.intp)
         heading = np.zeros_like(t) if theta is None else np.asarray(theta, dtype=np.float64)
         speed = np.zeros_like(t) if v is None else np.asarray(v, dtype=np.float64)
-        cols = [plan.positions(t[:1], one)]
+        parts = [plan.positions(t[:1], one)]
         for k in range(1, t.shape[0]):
             j = k - 1
             state = np.array(
                 [[x[j], y[j], speed[j] * np.cos(heading[j]), speed[j] * np.sin(heading[j])]]
             )
-            cols.append(plan.positions(t[k : k + 1], one, state))
-        cx = np.concatenate([c[0] for c in cols])
-        cy = np.concatenate([c[1] for c in cols])
+            parts.append(plan.positions(t[k : k + 1], one, state))
+        cx = np.concatenate([c[0] for c in parts])
+        cy = np.concatenate([c[1] for c in parts])
     else:
         cx, cy = plan.positions(t, np.zeros(t.shape[0], dtype=np.intp))
     k = int(plan.counts[0])
