@@ -37,7 +37,8 @@ def test_a_wall_makes_the_path_go_round_and_every_vertex_is_clear() -> None:
     world = World.from_scenario(s)
     pts = path.polyline()
     assert (world.clearance(pts[1:, 0], pts[1:, 1], r) >= 0).all()
-    assert optimal_path(s).length == path.length  # optimal_path uses it for such worlds
+    exact = optimal_path(s).length  # the exact path among walls and polygons (visibility)
+    assert exact <= path.length <= exact * 1.028 + 4 * min(0.025, r / 2)
 
 
 def test_a_closed_room_has_no_path() -> None:

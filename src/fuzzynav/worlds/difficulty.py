@@ -35,6 +35,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from fuzzynav.errors import InputValueError
 from fuzzynav.geometry import has_shapes
 from fuzzynav.scenarios.model import Scenario
 from fuzzynav.worlds.shortest_path import Box, ShortestPath, shortest_path_to_disc
@@ -154,11 +155,25 @@ def optimal_path(scenario: Scenario) -> ShortestPath:
     the tolerance disc (never in a generated world: obstacles keep ``clearance`` from the
     goal).
     """
-    if has_shapes(scenario):  # walls, polygons or a map: the grid reference (issue 15)
-        from fuzzynav.worlds.grid_path import grid_shortest_path  # noqa: PLC0415
-
-        return grid_shortest_path(scenario)
     rr = float(scenario.robot.radius)
+    if has_shapes(scenario):  # walls and polygons: exact; a map: the grid reference (issue 15)
+        from fuzzynav.worlds.grid_path import grid_shortest_path  # noqa: PLC0415
+        from fuzzynav.worlds.visibility import scenario_shapes  # noqa: PLC0415
+
+        if scenario.grid_map is not None or rr <= 0.0:
+            return grid_shortest_path(scenario)
+        centres = np.array([(c.x, c.y) for c in scenario.obstacles], dtype=np.float64)
+        try:
+            return shortest_path_to_disc(
+                (scenario.start.x, scenario.start.y),
+                (scenario.goal.x, scenario.goal.y),
+                float(scenario.goal.tolerance),
+                centres.reshape(-1, 2),
+                np.array([c.radius + rr for c in scenario.obstacles], dtype=np.float64),
+                shapes=scenario_shapes(scenario),
+            )
+        except InputValueError:  # a shape meets the goal disc: no exact claim there
+            return grid_shortest_path(scenario)
     centres = np.array([(c.x, c.y) for c in scenario.obstacles], dtype=np.float64).reshape(-1, 2)
     radii = np.array([c.radius + rr for c in scenario.obstacles], dtype=np.float64)
     return shortest_path_to_disc(

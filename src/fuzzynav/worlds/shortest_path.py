@@ -43,12 +43,14 @@ from __future__ import annotations
 
 import heapq
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from fuzzynav.errors import InputValueError
+from fuzzynav.worlds.visibility import Shape, vertex_discs
 
 __all__ = ["Arc", "Box", "Segment", "ShortestPath", "shortest_path", "shortest_path_to_disc"]
 
@@ -235,14 +237,18 @@ def _barriers(cx: float, cy: float, rad: float, others: FloatArray, box: Box | N
     return angles
 
 
-def shortest_path(
+def shortest_path(  # noqa: PLR0917
     start: ArrayLike,
     goal: ArrayLike,
     centres: ArrayLike,
     radii: ArrayLike,
     box: Box | None = None,
+    shapes: Sequence[Shape] = (),
 ) -> ShortestPath:
     """The shortest path from ``start`` to ``goal`` avoiding open discs, inside ``box``.
+
+    ``shapes``: walls and polygons inflated by their ``R`` (:mod:`fuzzynav.worlds.visibility`):
+    their vertices join the discs, and every segment and arc is also kept out of them.
 
     Args:
         start, goal: ``(x, y)`` [m], outside every disc and inside ``box``.
@@ -259,12 +265,22 @@ def shortest_path(
     cen = np.asarray(centres, dtype=np.float64).reshape(-1, 2)
     rad = np.asarray(radii, dtype=np.float64).reshape(-1)
     _check(start, goal, cen, rad)
+    if shapes:
+        vc, vr = vertex_discs(shapes)
+        cen, rad = np.vstack([cen, vc]), np.concatenate([rad, vr])
+        _check(start, goal, cen, rad)
     s = np.asarray(start, dtype=np.float64).reshape(2)
     g = np.asarray(goal, dtype=np.float64).reshape(2)
     c = np.vstack([s, g, cen])
     r = np.concatenate([[0.0, 0.0], rad])
     a, b, da, db, ang_a, ang_b = _tangents(c, r)
     ok: NDArray[np.bool_] = _segment_clear(a, b, cen, rad)
+    for q in np.flatnonzero(ok) if shapes else ():
+        x0, y0, x1, y1 = float(a[q, 0]), float(a[q, 1]), float(b[q, 0]), float(b[q, 1])
+        ok[q] = all(
+            sh.segment_distance(x0, y0, x1, y1) >= sh.inflate * (1.0 - _REL_TOL) - _ABS_TOL
+            for sh in shapes
+        )
     if box is not None:
         for p in (a, b):
             ok &= (p[:, 0] >= box.x_min - _ABS_TOL) & (p[:, 0] <= box.x_max + _ABS_TOL)
@@ -303,6 +319,8 @@ def shortest_path(
         ]
         ring = [(e[0] % _TWO_PI, e[1]) for e in entries]
         ring += [(ang % _TWO_PI, -1) for ang in _barriers(cx, cy, rr, others, box)]
+        for sh in shapes:
+            ring += [(ang % _TWO_PI, -1) for ang in sh.barriers(cx, cy, rr)]
         ring.sort()
         if len(ring) < 2:
             continue
@@ -317,6 +335,8 @@ def shortest_path(
             if box is not None and not box.contains(qx, qy):
                 continue
             if any(math.hypot(qx - ox, qy - oy) < orad for ox, oy, orad in near):
+                continue
+            if any(sh.distance(qx, qy) < sh.inflate * (1.0 - _REL_TOL) for sh in shapes):
                 continue
             length = rr * (a1 - a0)
             adjacency[n0].append((length, n1, Arc(cx, cy, rr, a0, a1 - a0)))
@@ -365,6 +385,7 @@ def shortest_path_to_disc(
     radii: ArrayLike,
     *,
     box: Box | None = None,
+    shapes: Sequence[Shape] = (),
 ) -> ShortestPath:
     """The shortest path from ``start`` to the disc of radius ``tolerance`` around ``goal``.
 
@@ -393,9 +414,15 @@ def shortest_path_to_disc(
             f"shortest_path_to_disc: expected the goal disc (radius {t:g} m) free of every "
             f"inflated obstacle, got obstacle {k} at {float(gap[k]):.6g} m from the goal"
         )
+    for k, sh in enumerate(shapes):
+        if sh.distance(float(g[0]), float(g[1])) - sh.inflate < t:
+            raise InputValueError(
+                f"shortest_path_to_disc: expected the goal disc (radius {t:g} m) free of every "
+                f"inflated obstacle, got shape {k} nearer"
+            )
     if math.hypot(*(s - g)) <= t:
         return ShortestPath(0.0, ())
-    full = shortest_path(s, g, cen, rad, box)
+    full = shortest_path(s, g, cen, rad, box, shapes)
     if not full.exists or t == 0.0:
         return full
     *head, last = full.pieces
