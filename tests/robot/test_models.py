@@ -58,7 +58,7 @@ def test_wheel_saturation_keeps_the_curvature_and_the_wheel_limit(v, omega, trac
 @settings(max_examples=10)
 @given(v=speeds, omega=rates, theta=headings, wheel=st.floats(0.05, 0.6))
 def test_diff_drive_step_against_the_euler_twin(v, omega, theta, wheel):
-    params = ModelParams("diff-drive", track_width=0.1, max_wheel_speed=wheel)
+    params = ModelParams(model="diff-drive", track_width=0.1, max_wheel_speed=wheel)
     dt = 0.05
     x1, y1, t1, phi1, _, _ = model_step(params, 0.3, -0.2, theta, 0.0, v, omega, dt)
     ex, ey, et = euler_diff_drive(0.3, -0.2, theta, v, omega, dt, 0.1, wheel)
@@ -192,7 +192,7 @@ def test_batched_tricycle_equals_single(data) -> None:
     )
 )
 def test_batch_robot_step_equals_model_step(rows) -> None:
-    params = [ModelParams(m, max_wheel_speed=0.3) for m, _, _ in rows]
+    params = [ModelParams(model=m, max_wheel_speed=0.3) for m, _, _ in rows]
     robot = BatchRobot.stack(params)
     n = len(rows)
     v = np.array([r[1] for r in rows])

@@ -81,9 +81,11 @@ UNICYCLE, DIFF_DRIVE, TRICYCLE, ACKERMANN = range(4)
 POSITION_TOLERANCE = 1e-9
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(frozen=True, slots=True, kw_only=True)
 class ModelParams:
-    """The numbers a model needs (only those of its kind are used).
+    """The numbers a model needs (only those of its kind are used); keyword-only.
+
+    :class:`fuzzynav.scenarios.model.RobotSpec` derives from it (one list of fields).
 
     Attributes:
         model: one of :data:`MODELS`.

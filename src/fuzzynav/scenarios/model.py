@@ -7,7 +7,7 @@ that receives one may rely on every number being finite and in range.
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 
 from fuzzynav.robot.models import ModelParams
 from fuzzynav.robot.types import Limits, Pose
@@ -175,10 +175,12 @@ class Goal:
 
 
 @dataclass(frozen=True, slots=True)
-class RobotSpec:
+class RobotSpec(ModelParams):
     """The robot: disc of ``radius`` [m] with actuator limits and a kinematic model.
 
-    ``model`` is one of :data:`fuzzynav.robot.models.MODELS`; the Ackermann car's
+    ``model`` is one of :data:`fuzzynav.robot.models.MODELS`; the kinematic model's numbers
+    are :class:`~fuzzynav.robot.models.ModelParams`' fields (inherited, keyword-only; only
+    those of ``model`` are read from and written to scenario files). The Ackermann car's
     collision footprint is the ``length`` x ``width`` rectangle centred midway between its
     axles (:mod:`fuzzynav.robot.footprint`), every other model's the disc of ``radius``.
     """
@@ -186,16 +188,6 @@ class RobotSpec:
     radius: float = 0.05
     v_max: float = 0.5
     omega_max: float = 5.0
-    # The kinematic model and its numbers (fuzzynav.robot.models, docs/robots.md); only
-    # those of ``model`` are read from and written to scenario files.
-    model: str = "unicycle"
-    track_width: float = 0.1
-    max_wheel_speed: float = 0.5
-    wheel_base: float = 0.1
-    max_steering_angle: float = 1.0
-    max_steering_rate: float = 3.0
-    length: float = 0.16
-    width: float = 0.08
 
     @property
     def limits(self) -> Limits:
@@ -204,16 +196,7 @@ class RobotSpec:
     @property
     def model_params(self) -> ModelParams:
         """The kinematic model's parameters (:class:`fuzzynav.robot.models.ModelParams`)."""
-        return ModelParams(
-            self.model,
-            self.track_width,
-            self.max_wheel_speed,
-            self.wheel_base,
-            self.max_steering_angle,
-            self.max_steering_rate,
-            self.length,
-            self.width,
-        )
+        return ModelParams(**{f.name: getattr(self, f.name) for f in fields(ModelParams)})
 
 
 @dataclass(frozen=True, slots=True)
