@@ -1,4 +1,4 @@
-"""A seeded crowd: agents shuttling between two points, avoiding each other with ORCA.
+"""A seeded crowd: agents shuttling between two points, avoiding each other (ORCA or social force).
 
 Each agent ``k`` of a ``[crowd]`` (:class:`~fuzzynav.scenarios.model.CrowdSpec`) gets a
 start ``A_k`` and a turn-back point ``B_k`` drawn uniformly in the crowd's region from
@@ -10,9 +10,13 @@ and goal; ``|B_k - A_k| >= 1`` m). It walks to ``B_k``, then back to ``A_k``, an
 Every ``crowd.dt`` the preferred velocity points at the current target with the crowd's
 ``speed`` (less when the target is nearer than one period away) and ORCA
 (:mod:`fuzzynav.motion.orca`) turns it into the new velocity; the static circles of the
-scenario are non-cooperative neighbours (the agents take all of the avoidance). The robot
-is not a neighbour: the crowd does not react to it (so one rollout serves the whole
-episode, and every controller meets the same crowd). Between two updates an agent moves at
+scenario are non-cooperative neighbours (the agents take all of the avoidance). With
+``model = "social"`` one semi-implicit Euler step of the social-force model
+(:mod:`fuzzynav.motion.social`) does it instead, the static circles being boundaries. By
+default the robot is not a neighbour: the crowd does not react to it (so one rollout serves
+the whole episode, and every controller meets the same crowd); ``reactive = true`` makes it
+one (:class:`CrowdState`'s robot column, stepped by :class:`fuzzynav.motion.plan.MotionPlan`
+as the episode goes). Between two updates an agent moves at
 constant velocity, so its position at any time is the linear interpolation of the samples
 (exact, not an approximation).
 """
