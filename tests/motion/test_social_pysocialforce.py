@@ -16,6 +16,7 @@ import json
 import math
 import os
 import subprocess
+import tempfile
 from pathlib import Path
 
 import numpy as np
@@ -76,8 +77,9 @@ def _theirs(job: dict) -> np.ndarray:
     python = os.environ.get("FUZZYNAV_SF_PYTHON")
     if not python or not Path(python).exists():
         pytest.fail("FUZZYNAV_SF_PYTHON is not set or missing: run `make test`")
-    done = subprocess.run(
+    done = subprocess.run(  # in a scratch directory: PySocialForce writes file.log there
         [python, str(SCRIPT)],
+        cwd=tempfile.gettempdir(),
         input=json.dumps(job),
         capture_output=True,
         text=True,
