@@ -7,7 +7,7 @@ that receives one may rely on every number being finite and in range.
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 
 from fuzzynav.robot.models import ModelParams
 from fuzzynav.robot.types import Limits, Pose
@@ -54,7 +54,8 @@ class CrowdSpec:
     """A crowd of circular agents that avoid each other (``[crowd]``, ``docs/dynamic.md``).
 
     Attributes:
-        model: ``"orca"`` (reciprocal velocity obstacles, van den Berg et al. 2011).
+        model: ``"orca"`` (reciprocal velocity obstacles, van den Berg et al. 2011) or
+            ``"social"`` (the social-force model, Helbing & Molnar 1995).
         agents: number of agents ``K``.
         seed: their start and turn-back points are drawn from ``default_rng(seed)``.
         radius: agent radius [m].
@@ -65,6 +66,11 @@ class CrowdSpec:
         time_horizon: ORCA's horizon for agent-agent avoidance [s].
         neighbor_dist: agents further than this [m] are ignored.
         max_neighbors: at most this many nearest neighbours are considered.
+        reactive: the agents also avoid the robot, seen as one more agent at its current
+            pose and velocity (``docs/dynamic.md``); ``False``: they ignore it.
+        relaxation_time .. max_speed_factor: the social-force parameters
+            (:class:`fuzzynav.motion.social.SocialParams`; ``view_angle`` is the half field
+            of view ``phi`` in degrees); ignored by ORCA, as ORCA's three are by it.
     """
 
     model: str = "orca"
@@ -77,6 +83,16 @@ class CrowdSpec:
     time_horizon: float = 2.0
     neighbor_dist: float = 3.0
     max_neighbors: int = 10
+    reactive: bool = False
+    relaxation_time: float = 0.5
+    repulsion: float = 2.1
+    repulsion_range: float = 0.3
+    step_time: float = 2.0
+    wall_repulsion: float = 10.0
+    wall_range: float = 0.2
+    view_angle: float = 100.0
+    out_of_view: float = 0.5
+    max_speed_factor: float = 1.3
 
 
 @dataclass(frozen=True, slots=True)
@@ -159,10 +175,12 @@ class Goal:
 
 
 @dataclass(frozen=True, slots=True)
-class RobotSpec:
+class RobotSpec(ModelParams):
     """The robot: disc of ``radius`` [m] with actuator limits and a kinematic model.
 
-    ``model`` is one of :data:`fuzzynav.robot.models.MODELS`; the Ackermann car's
+    ``model`` is one of :data:`fuzzynav.robot.models.MODELS`; the kinematic model's numbers
+    are :class:`~fuzzynav.robot.models.ModelParams`' fields (inherited, keyword-only; only
+    those of ``model`` are read from and written to scenario files). The Ackermann car's
     collision footprint is the ``length`` x ``width`` rectangle centred midway between its
     axles (:mod:`fuzzynav.robot.footprint`), every other model's the disc of ``radius``.
     """
@@ -170,16 +188,6 @@ class RobotSpec:
     radius: float = 0.05
     v_max: float = 0.5
     omega_max: float = 5.0
-    # The kinematic model and its numbers (fuzzynav.robot.models, docs/robots.md); only
-    # those of ``model`` are read from and written to scenario files.
-    model: str = "unicycle"
-    track_width: float = 0.1
-    max_wheel_speed: float = 0.5
-    wheel_base: float = 0.1
-    max_steering_angle: float = 1.0
-    max_steering_rate: float = 3.0
-    length: float = 0.16
-    width: float = 0.08
 
     @property
     def limits(self) -> Limits:
@@ -188,16 +196,7 @@ class RobotSpec:
     @property
     def model_params(self) -> ModelParams:
         """The kinematic model's parameters (:class:`fuzzynav.robot.models.ModelParams`)."""
-        return ModelParams(
-            self.model,
-            self.track_width,
-            self.max_wheel_speed,
-            self.wheel_base,
-            self.max_steering_angle,
-            self.max_steering_rate,
-            self.length,
-            self.width,
-        )
+        return ModelParams(**{f.name: getattr(self, f.name) for f in fields(ModelParams)})
 
 
 @dataclass(frozen=True, slots=True)
