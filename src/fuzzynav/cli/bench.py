@@ -91,7 +91,7 @@ def register(sub: Any) -> None:
     parser.add_argument(
         "--family",
         default="circles",
-        help="world family: circles (default) or walled (the field's edges as walls)",
+        help="world family: circles (default), walled, corridor, utrap or barn (docs/worlds.md)",
     )
     parser.add_argument(
         "--stuck",

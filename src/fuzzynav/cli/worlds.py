@@ -24,6 +24,7 @@ import math
 import os
 import re
 import time
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -32,8 +33,10 @@ from fuzzynav.cli.progress import Heartbeat, Reporter
 from fuzzynav.errors import FuzzynavError, InputValueError
 from fuzzynav.outdir import first_missing, prepare_out_dir, remove_empty
 from fuzzynav.scenarios.writer import scenario_to_toml
-from fuzzynav.worlds.families import check_family, family_world
-from fuzzynav.worlds.generator import GeneratedWorld, WorldGenerationError, WorldSpec, iter_worlds
+from fuzzynav.worlds.families import check_family, family_generate
+from fuzzynav.worlds.generator import GeneratedWorld, WorldGenerationError, WorldSpec
+from fuzzynav.worlds.measures import MEASURE_COLUMNS
+from fuzzynav.worlds.png import grid_png
 
 _MAX_SEED = 2**53  # seeds are written into [meta] as TOML numbers: exact up to 2**53
 
@@ -51,6 +54,8 @@ INDEX_COLUMNS = (
     "path_ratio",
     "attempts",
 )
+FAMILY_COLUMNS = (*INDEX_COLUMNS, "family", *MEASURE_COLUMNS)
+"""``index.csv``'s columns for a family beside ``circles``."""
 _RANGE = re.compile(r"^\s*(\d+)\s*(?:[-:]\s*(\d+)\s*)?$")
 
 
@@ -100,7 +105,7 @@ def register(sub: Any) -> None:
     parser.add_argument(
         "--family",
         default="circles",
-        help="world family: circles (default) or walled (the field's edges as walls)",
+        help="world family: circles (default), walled, corridor, utrap or barn (docs/worlds.md)",
     )
     parser.set_defaults(handler=handle)
 
@@ -173,9 +178,23 @@ def _atomic_write(path: Path, text: str) -> None:
     os.replace(tmp, path)
 
 
+def _atomic_write_bytes(path: Path, data: bytes) -> None:
+    tmp = path.with_name(f".{path.name}.tmp")
+    tmp.write_bytes(data)
+    os.replace(tmp, path)
+
+
 def index_row(world: GeneratedWorld, file: str) -> dict[str, object]:
-    """One ``index.csv`` row (floats as ``repr``: they read back exactly)."""
+    """One ``index.csv`` row (floats as ``repr``: they read back exactly).
+
+    A world of a family beside ``circles`` also has ``family`` and BARN's five measures
+    (:data:`FAMILY_COLUMNS`).
+    """
     d = world.difficulty
+    extra: dict[str, object] = {}
+    if world.measures is not None:
+        extra["family"] = str(world.scenario.meta.get("family", ""))
+        extra.update({k: repr(v) for k, v in world.measures.as_dict().items()})
     return {
         "world": world.index,
         "file": file,
@@ -187,6 +206,7 @@ def index_row(world: GeneratedWorld, file: str) -> dict[str, object]:
         "straight_line": repr(d.straight_line),
         "path_ratio": repr(d.path_ratio),
         "attempts": world.attempts,
+        **extra,
     }
 
 
@@ -209,15 +229,22 @@ def handle(args: argparse.Namespace) -> int:
     report = Reporter("worlds", quiet=bool(args.quiet))
     tic = time.perf_counter()
     buffer = io.StringIO()
-    writer = csv.DictWriter(buffer, fieldnames=INDEX_COLUMNS, lineterminator="\n")
+    columns = INDEX_COLUMNS if family == "circles" else FAMILY_COLUMNS
+    writer = csv.DictWriter(buffer, fieldnames=columns, lineterminator="\n")
     writer.writeheader()
     done = [0]
     try:
         with Heartbeat(report, lambda: f"drawing world {done[0] + 1}/{args.n}"):
-            for drawn in iter_worlds(spec, args.seed, args.n):
-                world = family_world(family, drawn, spec)
+            for index in range(args.n):
+                world = family_generate(family, spec, args.seed, index)
                 name = f"{world.scenario.name}.toml"
-                _atomic_write(out / name, scenario_to_toml(world.scenario))
+                scenario = world.scenario
+                if scenario.grid_map is not None:  # the map as a PNG beside the TOML
+                    image = f"{scenario.name}.png"
+                    _atomic_write_bytes(out / image, grid_png(scenario.grid_map))
+                    grid = replace(scenario.grid_map, image=image)
+                    scenario = replace(scenario, grid_map=grid)
+                _atomic_write(out / name, scenario_to_toml(scenario))
                 writer.writerow(index_row(world, name))
                 done[0] += 1
         _atomic_write(out / "index.csv", buffer.getvalue())

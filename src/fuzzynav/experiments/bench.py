@@ -297,14 +297,17 @@ def compute_chunk(
     from fuzzynav.metrics import compute_metrics  # noqa: PLC0415
     from fuzzynav.worlds import generate_world  # noqa: PLC0415
     from fuzzynav.worlds.difficulty import optimal_path  # noqa: PLC0415
-    from fuzzynav.worlds.families import family_optimal_path, family_world  # noqa: PLC0415
+    from fuzzynav.worlds.families import family_generate, family_optimal_path  # noqa: PLC0415
 
     spec = world_spec(config)
-    worlds = [generate_world(spec, config.seed, i) for i in config.chunk_worlds(chunk)]
+    if config.family == "circles":
+        worlds = [generate_world(spec, config.seed, i) for i in config.chunk_worlds(chunk)]
+    else:
+        indices = config.chunk_worlds(chunk)
+        worlds = [family_generate(config.family, spec, config.seed, i) for i in indices]
     if not config.stuck:
         worlds = [replace(w, scenario=replace(w.scenario, stuck_rule=False)) for w in worlds]
     if config.family != "circles":
-        worlds = [family_world(config.family, w, spec) for w in worlds]
         l_opt = [family_optimal_path(config.family, w, spec).length for w in worlds]
     else:
         l_opt = [optimal_path(w.scenario).length for w in worlds]  # of the static world

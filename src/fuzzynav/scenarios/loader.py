@@ -113,6 +113,13 @@ META = Table(
         Key("shortest_path", minimum=0.0),
         Key("straight_line", minimum=0.0),
         Key("path_ratio", minimum=0.0),
+        # A world family's (fuzzynav.worlds.families): its name and BARN's five measures.
+        Key("family", "string"),
+        Key("closest_obstacle", minimum=0.0, strict=False),
+        Key("visibility", minimum=0.0, strict=False),
+        Key("dispersion", minimum=0.0, strict=False),
+        Key("characteristic_dimension", minimum=0.0, strict=False),
+        Key("tortuosity", minimum=0.0),
     )
 )
 _SECTIONS = ("robot", "start", "goal", "obstacles", "controller", "meta", "perception")

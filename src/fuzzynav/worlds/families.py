@@ -7,8 +7,12 @@
   box ``B`` of :mod:`fuzzynav.worlds.shortest_path`), which is exactly the free space those
   walls leave, so the world's difficulty measures and its exact shortest path carry over;
   ``L_opt`` (to the goal's tolerance disc) is computed with that box.
+* ``corridor``, ``utrap``, ``barn``: rooms or a corridor with doorways, a U-shaped trap,
+  a BARN-like cellular-automaton map (:mod:`fuzzynav.worlds.shaped`), each with BARN's five
+  measures (:mod:`fuzzynav.worlds.measures`) and a grid shortest path.
 
-Not yet: corridors with doorways, U-traps and BARN-like grid worlds.
+:func:`family_generate` draws world ``i`` of any family; :func:`family_world` turns a
+circle world into a ``walled`` one.
 """
 
 from __future__ import annotations
@@ -18,13 +22,22 @@ from dataclasses import replace
 import numpy as np
 
 from fuzzynav.errors import InputValueError, did_you_mean
-from fuzzynav.scenarios.model import Wall
-from fuzzynav.worlds.generator import GeneratedWorld, WorldSpec
+from fuzzynav.world import World
+from fuzzynav.worlds.generator import GeneratedWorld, WorldSpec, generate_world
+from fuzzynav.worlds.measures import measure_world
+from fuzzynav.worlds.shaped import FAMILY_KEYS, box_walls, generate_shaped
 from fuzzynav.worlds.shortest_path import Box, ShortestPath, shortest_path_to_disc
 
-__all__ = ["FAMILIES", "check_family", "family_optimal_path", "family_world"]
+__all__ = [
+    "FAMILIES",
+    "check_family",
+    "family_generate",
+    "family_optimal_path",
+    "family_world",
+    "shaped",
+]
 
-FAMILIES = ("circles", "walled")
+FAMILIES = ("circles", "walled", "corridor", "utrap", "barn")
 """The world families ``fuzzynav bench --family`` knows."""
 
 
@@ -38,30 +51,42 @@ def check_family(name: str, where: str = "--family") -> str:
     return name
 
 
-def _edges(box: Box) -> tuple[Wall, ...]:
-    corners = [
-        (box.x_min, box.y_min),
-        (box.x_max, box.y_min),
-        (box.x_max, box.y_max),
-        (box.x_min, box.y_max),
-    ]
-    return tuple(
-        Wall(a[0], a[1], b[0], b[1])
-        for a, b in zip(corners, corners[1:] + corners[:1], strict=True)
-    )
+def shaped(family: str) -> bool:
+    """Whether ``family``'s worlds are drawn by :mod:`fuzzynav.worlds.shaped`."""
+    return family in FAMILY_KEYS
+
+
+def family_generate(family: str, spec: WorldSpec, seed: int, index: int) -> GeneratedWorld:
+    """World ``index`` of ``seed`` in ``family`` (``circles``: :func:`generate_world`)."""
+    check_family(family)
+    if shaped(family):
+        return generate_shaped(family, spec, seed, index)
+    return family_world(family, generate_world(spec, seed, index), spec)
 
 
 def family_world(family: str, world: GeneratedWorld, spec: WorldSpec) -> GeneratedWorld:
-    """``world`` as a member of ``family`` (``circles``: unchanged)."""
+    """The circle world ``world`` as a member of ``family`` (``circles``: unchanged).
+
+    ``walled``: the field's edges become walls and BARN's measures are added; the shaped
+    families draw their own worlds (:func:`family_generate`): they refuse here.
+    """
     check_family(family)
     if family == "circles":
         return world
+    if shaped(family):
+        raise InputValueError(
+            f"family_world: {family!r} worlds are drawn by family_generate, not from circles"
+        )
     scenario = replace(
         world.scenario,
-        walls=_edges(spec.box),
+        walls=box_walls(spec.box),
         description=world.scenario.description + "; the field's edges are walls",
     )
-    return replace(world, scenario=scenario)
+    measures = measure_world(World.from_scenario(scenario), world.path)
+    meta = dict(scenario.meta)
+    meta = {"generator": meta.pop("generator"), "family": family, **meta}
+    meta.update(measures.as_dict())
+    return replace(world, scenario=replace(scenario, meta=meta), measures=measures)
 
 
 def family_optimal_path(family: str, world: GeneratedWorld, spec: WorldSpec) -> ShortestPath:
@@ -71,6 +96,8 @@ def family_optimal_path(family: str, world: GeneratedWorld, spec: WorldSpec) -> 
     check_family(family)
     if family == "circles":
         return optimal_path(world.scenario)
+    if shaped(family):
+        return world.path  # the reference path, to the goal's tolerance disc already
     s = world.scenario
     rr = float(s.robot.radius)
     box = spec.box

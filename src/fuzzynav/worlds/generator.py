@@ -40,6 +40,7 @@ from fuzzynav.robot.types import Pose
 from fuzzynav.scenarios.model import Circle, Goal, RobotSpec, Scenario
 from fuzzynav.worlds.difficulty import Difficulty, density, narrowest_gap
 from fuzzynav.worlds.grid import occupancy_grid
+from fuzzynav.worlds.measures import Measures
 from fuzzynav.worlds.shortest_path import Box, ShortestPath, shortest_path
 
 __all__ = [
@@ -47,6 +48,7 @@ __all__ = [
     "GeneratedWorld",
     "WorldGenerationError",
     "WorldSpec",
+    "check_seed_index",
     "generate_world",
     "iter_worlds",
     "world_rng",
@@ -163,6 +165,8 @@ class GeneratedWorld:
         difficulty: the measures of :mod:`fuzzynav.worlds.difficulty`.
         path: the exact shortest path of the robot's centre.
         attempts: how many whole worlds were drawn before this one was kept (>= 1).
+        measures: BARN's five measures (:mod:`fuzzynav.worlds.measures`), given by the
+            families beside ``circles`` (``None``: not computed).
     """
 
     index: int
@@ -171,6 +175,7 @@ class GeneratedWorld:
     difficulty: Difficulty
     path: ShortestPath
     attempts: int
+    measures: Measures | None = None
 
 
 def world_rng(seed: int, index: int) -> np.random.Generator:
@@ -221,17 +226,22 @@ def _circles(
     return circles
 
 
+def check_seed_index(where: str, seed: object, index: object) -> None:
+    """A :class:`WorldGenerationError` unless both are integers in ``[0, 2**53]``."""
+    for name, value in (("seed", seed), ("index", index)):
+        if isinstance(value, bool) or not isinstance(value, int) or not 0 <= value <= _MAX_SEED:
+            raise WorldGenerationError(
+                f"{where}: {name}: expected an integer in [0, 2**53], got {value!r}"
+            )
+
+
 def generate_world(spec: WorldSpec, seed: int, index: int) -> GeneratedWorld:
     """World ``index`` of ``seed`` (see the module docstring).
 
     Raises:
         WorldGenerationError: no valid world within ``spec.world_tries`` draws.
     """
-    for name, value in (("seed", seed), ("index", index)):
-        if isinstance(value, bool) or not isinstance(value, int) or not 0 <= value <= _MAX_SEED:
-            raise WorldGenerationError(
-                f"generate_world: {name}: expected an integer in [0, 2**53], got {value!r}"
-            )
+    check_seed_index("generate_world", seed, index)
     rng = world_rng(seed, index)
     box = spec.box
     rr = spec.robot.radius

@@ -22,20 +22,71 @@ from __future__ import annotations
 import heapq
 import itertools
 import math
+from dataclasses import replace
 
 import numpy as np
+from numpy.typing import NDArray
 
-from fuzzynav.scenarios.model import Scenario
+from fuzzynav.scenarios.model import GridMap, Scenario
 from fuzzynav.world import World
 from fuzzynav.worlds.shape_bounds import scene_box
 from fuzzynav.worlds.shortest_path import Segment, ShortestPath
 
-__all__ = ["grid_shortest_path"]
+__all__ = ["free_cells", "grid_shortest_path", "map_clear"]
+
+FloatArray = NDArray[np.float64]
+BoolArray = NDArray[np.bool_]
 
 _MOVES = (
     (1, 0), (-1, 0), (0, 1), (0, -1), (1, 1), (1, -1), (-1, 1), (-1, -1),
     (1, 2), (2, 1), (-1, 2), (-2, 1), (1, -2), (2, -1), (-1, -2), (-2, -1),
 )  # fmt: skip
+
+
+def map_clear(grid: GridMap, px: FloatArray, py: FloatArray, rr: float) -> BoolArray:
+    """Whether each point is at least ``rr`` from every occupied cell of ``grid``.
+
+    The same decision as ``Shapes.signed_distance(...) >= rr`` for the map's entry (the
+    distance to the occupied cells' boundary), but local: only the cells within
+    ``ceil(rr / res)`` of the point's cell can be nearer than ``rr``, so the exact distance
+    to each of those squares is taken, instead of to every boundary run.
+    """
+    occ = np.asarray(grid.occupied, dtype=bool)
+    res = float(grid.resolution)
+    rows, cols = occ.shape
+    fx = (px - grid.origin_x) / res
+    fy = (py - grid.origin_y) / res
+    ci = np.floor(fx).astype(np.intp)
+    cj = np.floor(fy).astype(np.intp)
+    k = math.ceil(rr / res)
+    ok = np.ones(px.shape, dtype=bool)
+    for dj in range(-k, k + 1):
+        for di in range(-k, k + 1):
+            i, j = ci + di, cj + dj
+            inside = (i >= 0) & (i < cols) & (j >= 0) & (j < rows)
+            hit = inside & occ[np.where(inside, j, 0), np.where(inside, i, 0)]
+            # Distance from the point to the square [i, i + 1] x [j, j + 1] (cell units).
+            gx = np.maximum(np.maximum(i - fx, fx - (i + 1)), 0.0)
+            gy = np.maximum(np.maximum(j - fy, fy - (j + 1)), 0.0)
+            ok &= ~(hit & (np.hypot(gx, gy) * res < rr))
+    return ok
+
+
+def free_cells(scenario: Scenario, xs: FloatArray, ys: FloatArray, rr: float) -> BoolArray:
+    """``free[j, i]``: the point ``(xs[i], ys[j])`` has clearance ``>= 0`` for radius ``rr``.
+
+    Circles, walls and polygons through :meth:`fuzzynav.world.World.clearance`; a map
+    through :func:`map_clear` (the same decision, without the distance to every run).
+    """
+    grid = scenario.grid_map
+    world = World.from_scenario(replace(scenario, grid_map=None))
+    free = np.zeros((ys.shape[0], xs.shape[0]), dtype=bool)
+    for j, y in enumerate(ys.tolist()):
+        free[j] = world.clearance(xs, np.full(xs.shape[0], y), rr) >= 0.0
+    if grid is not None:
+        gx, gy = np.meshgrid(xs, ys)
+        free &= map_clear(grid, gx, gy, rr)
+    return free
 
 
 def grid_shortest_path(scenario: Scenario, resolution: float | None = None) -> ShortestPath:
@@ -49,12 +100,9 @@ def grid_shortest_path(scenario: Scenario, resolution: float | None = None) -> S
     x0, x1, y0, y1 = scene_box(scenario, margin=0.5)
     cols = max(1, math.ceil((x1 - x0) / h))
     rows = max(1, math.ceil((y1 - y0) / h))
-    world = World.from_scenario(scenario)
-    xs = x0 + (np.arange(cols) + 0.5) * h
-    free = np.zeros((rows, cols), dtype=bool)
-    for j in range(rows):
-        y = y0 + (j + 0.5) * h
-        free[j] = world.clearance(xs, np.full(cols, y), rr) >= 0.0
+    xs = np.asarray(x0 + (np.arange(cols) + 0.5) * h, dtype=np.float64)
+    ys = np.asarray(y0 + (np.arange(rows) + 0.5) * h, dtype=np.float64)
+    free = free_cells(scenario, xs, ys, rr)
     sx, sy = float(scenario.start.x), float(scenario.start.y)
     gx, gy, tol = float(scenario.goal.x), float(scenario.goal.y), float(scenario.goal.tolerance)
     start = (min(int((sy - y0) / h), rows - 1), min(int((sx - x0) / h), cols - 1))
