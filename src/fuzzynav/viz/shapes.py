@@ -7,6 +7,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from fuzzynav.scenarios.model import Scenario
+from fuzzynav.worlds.shape_bounds import shape_extent
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -18,22 +19,11 @@ _EDGE = "0.25"
 
 
 def shape_bounds(scenario: Scenario) -> tuple[list[float], list[float]]:
-    """x and y coordinates the figure must show: wall ends, polygon points, the map's box."""
-    xs: list[float] = []
-    ys: list[float] = []
-    for w in scenario.walls:
-        h = 0.5 * w.thickness
-        xs += [min(w.x0, w.x1) - h, max(w.x0, w.x1) + h]
-        ys += [min(w.y0, w.y1) - h, max(w.y0, w.y1) + h]
-    for poly in scenario.polygons:
-        xs += [p[0] for p in poly.points]
-        ys += [p[1] for p in poly.points]
-    grid = scenario.grid_map
-    if grid is not None:
-        rows, cols = np.asarray(grid.occupied).shape
-        xs += [grid.origin_x, grid.origin_x + cols * grid.resolution]
-        ys += [grid.origin_y, grid.origin_y + rows * grid.resolution]
-    return xs, ys
+    """x and y coordinates the figure must show: wall ends, polygon points, the map's box.
+
+    :func:`fuzzynav.worlds.shape_bounds.shape_extent` (one definition for figures and grids).
+    """
+    return shape_extent(scenario)
 
 
 def draw_shapes(ax: Axes, scenario: Scenario) -> None:

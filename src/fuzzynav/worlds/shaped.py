@@ -21,7 +21,7 @@ other), inside the circle worlds' field (:attr:`WorldSpec.box`, default 6 x 4 m,
   automata as in BARN (Perille et al. 2020): each cell occupied with probability ``p``
   uniform in ``[0.2, 0.3]``, then 2-4 smoothing passes (a cell with ``>= 5`` of its 8
   neighbours occupied becomes occupied, one with ``<= 1`` free; the field's outside counts
-  as free), then every cell within 0.35 m of the start or the goal cleared. Stored as a map
+  as free), then no occupied cell is left within 0.35 m of the start or the goal. Stored as a map
   (``[map]``, a PNG beside the world's TOML): exact distances, exact ray casts, and each
   8-connected group of cells is one obstacle for oracle perception.
 
