@@ -60,9 +60,8 @@ def test_circles_is_the_unchanged_default() -> None:
 
 
 def test_an_unknown_family_says_what_it_knows() -> None:
-    with pytest.raises(
-        InputValueError, match=r"did you mean 'walled'\? \(families: circles, walled\)"
-    ):
+    families = r"\(families: circles, walled, corridor, utrap, barn\)"
+    with pytest.raises(InputValueError, match=r"did you mean 'walled'\? " + families):
         check_family("wallled")
 
 

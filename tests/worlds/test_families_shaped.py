@@ -157,15 +157,19 @@ def test_map_clear_is_the_signed_distance_decision(worlds) -> None:  # type: ign
             assert (map_clear(s.grid_map, px, py, rr) == expected).all()
 
 
-def _march(world: World, x: float, y: float, u: np.ndarray, step: float = 1e-3) -> float:
-    """Slow twin of a ray cast: march until the signed distance turns negative."""
+def _march(world: World, x: float, y: float, u: np.ndarray) -> float:
+    """Slow twin of a ray cast: sphere tracing (step by the distance to the nearest surface,
+    which cannot overshoot one) until that distance is below 1e-7 m."""
     t = 0.0
-    while t < RANGE:
+    for _ in range(200_000):
         d = world.signed_distance(x + t * u[0], y + t * u[1])
-        if d.shape[-1] and float(d.min()) <= 0.0:
+        gap = float(d.min()) if d.shape[-1] else RANGE
+        if gap <= 1e-7:
             return t
-        t += max(step, float(d.min()) if d.shape[-1] else RANGE)
-    return RANGE
+        t += gap
+        if t >= RANGE:
+            return RANGE
+    raise AssertionError("sphere tracing did not converge")
 
 
 @pytest.mark.parametrize("family", SHAPED)
