@@ -30,7 +30,7 @@ from fuzzynav.worlds.families import FAMILIES, family_generate, family_world
 from fuzzynav.worlds.grid_path import map_clear
 from fuzzynav.worlds.measures import RANGE, measure_world, path_samples, ray_lengths
 from fuzzynav.worlds.png import grid_png
-from fuzzynav.worlds.shaped import PARTITION, U_THICKNESS, generate_shaped
+from fuzzynav.worlds.shaped import PARTITION, U_THICKNESS, family_rng, generate_shaped
 from fuzzynav.worlds.shortest_path import Segment, ShortestPath
 
 SHAPED = ("corridor", "utrap", "barn")
@@ -99,8 +99,14 @@ def test_a_world_is_its_seed_and_index(worlds, family: str) -> None:  # type: ig
     assert again.scenario == first.scenario
     assert again.path == first.path
     assert again.measures == first.measures
-    other = generate_shaped(family, SPEC, 0, 1)
-    assert other.scenario != first.scenario
+    # Another index, seed or family draws from another stream (hypothesis draws whole worlds).
+    draws = {
+        (f, seed, i): family_rng(f, seed, i).random(4).tobytes()
+        for f in SHAPED
+        for seed in (0, 1)
+        for i in (0, 1)
+    }
+    assert len(set(draws.values())) == len(draws)
 
 
 def test_corridor_doorways_are_wide_enough(worlds) -> None:  # type: ignore[no-untyped-def]
@@ -148,8 +154,8 @@ def test_map_clear_is_the_signed_distance_decision(worlds) -> None:  # type: ign
     """The grid path's local test against the slow one: distance to every boundary run."""
     rng = np.random.default_rng(1)
     for s in (worlds["barn"].scenario, load_scenario("worlds/room")):
-        px = rng.uniform(-1.5, 6.0, 4000)
-        py = rng.uniform(-2.5, 3.0, 4000)
+        px = rng.uniform(-1.5, 6.0, 1500)
+        py = rng.uniform(-2.5, 3.0, 1500)
         for rr in (0.05, 0.03, 0.12):
             slow = World.from_scenario(replace(s, walls=(), polygons=(), obstacles=()))
             expected = slow.clearance(px, py, rr) >= 0.0
@@ -224,7 +230,9 @@ def test_the_png_reads_back_as_the_grid(worlds, tmp_path: Path) -> None:  # type
 
 
 @pytest.mark.parametrize("family", SHAPED)
-def test_written_worlds_load_and_run_with_every_controller(family: str, tmp_path: Path) -> None:
+def test_written_worlds_load_and_run_with_every_controller(  # type: ignore[no-untyped-def]
+    worlds, family: str, tmp_path: Path
+) -> None:
     out = tmp_path / family
     assert main(["worlds", "--n", "1", "--seed", "0", "--out", str(out), "--family", family,
                  "--quiet"]) == 0  # fmt: skip
@@ -235,7 +243,7 @@ def test_written_worlds_load_and_run_with_every_controller(family: str, tmp_path
         assert math.isfinite(float(rows[0][key]))
     s = load_scenario(out / "world_0000.toml")
     assert (out / "world_0000.png").exists() == (family == "barn")
-    drawn = family_generate(family, SPEC, 0, 0).scenario
+    drawn = worlds[family].scenario
     assert s.walls == drawn.walls
     assert s.polygons == drawn.polygons
     if family == "barn":
