@@ -5,7 +5,7 @@
     fuzzynav bench --worlds N --seed S --controllers fuzzy,spf,apf --out DIR
                    [--jobs J] [--resume] [--obstacles K] [--chunk-size C] [--no-plots]
                    [--perception oracle|sonar|lidar] [--faults SPEC] [--stuck on|off]
-                   [--scheduler local:N|tcp://HOST:PORT]
+                   [--scheduler local:N|tcp://HOST:PORT] [--kernels numpy|numba]
                    [--dynamic K] [--motion mixed|linear|waypoints|crowd]
                    [--bag-dir DIR [--bag-storage mcap|db3] [--ros-distro NAME]]
 
@@ -21,7 +21,10 @@ the no-progress rule off (episodes run to their time limit). ``--scheduler`` run
 chunks on Dask (``local:N`` worker processes, or the scheduler at ``tcp://HOST:PORT``;
 ``$DASK_SCHEDULER_ADDRESS`` when the flag is absent; needs ``pip install
 'fuzzynav[dask]'``): the same seed gives the same ``results.csv`` bytes as a local run
-(``docs/scaling.md``). ``--dynamic K`` adds ``K`` moving obstacles to every world
+(``docs/scaling.md``). ``--kernels numba`` computes the hot loops with compiled twins
+(``pip install 'fuzzynav[fast]'``; default ``$FUZZYNAV_KERNELS``, else numpy); every
+worker, local or Dask, uses it, and ``--resume`` refuses a bench of the other backend.
+``--dynamic K`` adds ``K`` moving obstacles to every world
 (:mod:`fuzzynav.worlds.moving`, ``docs/dynamic.md``). ``--bag-dir DIR`` also writes every
 episode run now as a ROS 2 bag, ``DIR/world-00012-fuzzy.mcap`` and so on
 (:mod:`fuzzynav.ros.bagdir`; needs ``fuzzynav[ros]``; local workers only); each bag appears
@@ -36,6 +39,7 @@ import sys
 import time
 from typing import Any, TextIO
 
+from fuzzynav.cli.kernels import add_kernels_option, kernels_from_options
 from fuzzynav.distributed import parse_scheduler, require_dask, scheduler_from_env
 from fuzzynav.errors import did_you_mean
 from fuzzynav.experiments.bench import BenchConfig, BenchError, run_bench
@@ -116,6 +120,7 @@ def register(sub: Any) -> None:
     parser.add_argument("--quiet", action="store_true", help="no progress bar on stderr")
     add_perception_options(parser)
     add_bag_dir_options(parser)
+    add_kernels_option(parser)
     parser.set_defaults(handler=handle)
 
 
@@ -147,6 +152,7 @@ def handle(args: argparse.Namespace) -> int:
     OBSTACLES.check(args.dynamic, "--dynamic")
     if args.obstacles is not None and args.obstacles < 0:
         raise BenchError(f"--obstacles: expected an integer >= 0, got {args.obstacles}")
+    backend = kernels_from_options(args)  # numba missing: one line, exit 2
     scheduler = scheduler_from_env(args.scheduler)
     if scheduler is not None:
         parse_scheduler(scheduler)
@@ -171,6 +177,7 @@ def handle(args: argparse.Namespace) -> int:
         dynamic=args.dynamic,
         motion=args.motion,
         family=_family(args.family),
+        kernels=backend,
     )
     progress = Progress(sys.stderr, quiet=bool(args.quiet))
     tic = time.perf_counter()

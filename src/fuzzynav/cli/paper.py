@@ -4,6 +4,7 @@
 
     fuzzynav paper [--out DIR] [--jobs J] [--perception oracle|sonar|lidar] [--faults SPEC]
                    [--bag-dir DIR [--bag-storage mcap|db3] [--ros-distro NAME]]
+                   [--kernels numpy|numba]
 
 Runs the six paper scenes with ``fuzzy`` (A), ``spf`` (B) and ``fajen-warren`` (C) in ``J``
 worker processes (default: the number of CPUs) and writes into ``DIR`` (default
@@ -22,7 +23,8 @@ sonar|lidar`` (and ``--faults``) every controller perceives the obstacles throug
 sensor instead of the paper's exact obstacle list, and the panels show its beams.
 ``--bag-dir DIR`` also writes each nominal episode as a ROS 2 bag, ``DIR/A_f-fuzzy.mcap``
 and so on (:mod:`fuzzynav.ros.bagdir`; needs ``fuzzynav[ros]``, checked before any work);
-each bag appears whole or not at all.
+each bag appears whole or not at all. ``--kernels numba`` computes the hot loops with
+compiled twins in every worker (:mod:`fuzzynav.cli.kernels`; needs ``fuzzynav[fast]``).
 """
 
 from __future__ import annotations
@@ -31,6 +33,7 @@ import argparse
 import sys
 from typing import Any
 
+from fuzzynav.cli.kernels import add_kernels_option, kernels_from_options
 from fuzzynav.errors import FuzzynavError
 from fuzzynav.limits import JOBS
 from fuzzynav.ros.options import add_bag_dir_options, bag_dir_from_options
@@ -61,6 +64,7 @@ def register(sub: Any) -> None:
     )
     add_perception_options(parser)
     add_bag_dir_options(parser)
+    add_kernels_option(parser)
     parser.set_defaults(handler=handle)
 
 
@@ -73,6 +77,7 @@ def handle(args: argparse.Namespace) -> int:
         raise PaperArgumentError(f"--jobs: expected an integer >= 1, got {jobs}")
     if jobs is not None:
         JOBS.check(jobs, "--jobs")
+    kernels_from_options(args)  # numba missing: one line, exit 2; workers inherit it
     perception_from_options(args)  # bad --perception / --faults: exit 2 before any work
     bags = bag_dir_from_options(args)  # None without --bag-dir; no rosbags: one line, exit 2
 

@@ -6,6 +6,7 @@
                          [--robot unicycle|diff-drive|tricycle|ackermann]
                          [--perception oracle|sonar|lidar] [--faults SPEC] [--inflate on|off]
                          [--bag FILE.mcap|FILE.db3 [--ros-distro humble] [--cmd-vel-stamped]]
+                         [--kernels numpy|numba]
 
 The controller is ``--controller`` or else the scenario's ``[controller].name`` (default
 ``fuzzy``). Its parameters are the scenario's ``[controller]`` values (used only when the
@@ -50,6 +51,7 @@ from typing import Any
 
 import numpy as np
 
+from fuzzynav.cli.kernels import add_kernels_option, kernels_from_options
 from fuzzynav.cli.progress import Heartbeat, Reporter
 from fuzzynav.controllers.params import ControllerParameterError, UnknownParameterError
 from fuzzynav.controllers.registry import make_controller
@@ -135,11 +137,13 @@ def register(sub: Any) -> None:
         help="obstacle width from r_o + r_robot (on) or the paper's literal r_o (off); "
         "default: the scenario's [perception] inflate (on)",
     )
+    add_kernels_option(parser)
     parser.set_defaults(handler=handle)
 
 
 def handle(args: argparse.Namespace) -> int:
     """Run the episode described by ``args``; return the exit code (0 for any outcome)."""
+    kernels_from_options(args)  # numba missing: one line, exit 2, before any work
     reading = Reporter("run", quiet=bool(args.quiet))
     with Heartbeat(reading, lambda: f"reading {args.scenario}"):  # 10,000 obstacles: seconds
         scenario = load_scenario(args.scenario)

@@ -129,6 +129,9 @@ class BenchConfig:
         motion: their kind (``--motion mixed|linear|waypoints|crowd``).
         family: the world family (:mod:`fuzzynav.worlds.families`; ``--family``); stored in
             ``bench.json`` only when not ``circles``, so older benches resume as they were.
+        kernels: the backend of the hot loops, ``numpy`` or ``numba`` (``--kernels``,
+            :mod:`fuzzynav.kernels`); every task applies it in its worker. Stored in
+            ``bench.json`` only when not ``numpy``; ``--resume`` refuses to mix backends.
     """
 
     worlds: int
@@ -142,6 +145,7 @@ class BenchConfig:
     dynamic: int = 0
     motion: str = "mixed"
     family: str = "circles"
+    kernels: str = "numpy"
 
     @property
     def chunks(self) -> int:
@@ -157,6 +161,8 @@ class BenchConfig:
             del data["dynamic"], data["motion"]
         if self.family == "circles":
             del data["family"]
+        if self.kernels == "numpy":
+            del data["kernels"]
         return json.dumps(data, indent=2) + "\n"
 
 
@@ -176,6 +182,8 @@ def command(config: BenchConfig) -> str:
         words.append("--stuck off")
     if config.dynamic:
         words.append(f"--dynamic {config.dynamic} --motion {config.motion}")
+    if config.kernels != "numpy":
+        words.append(f"--kernels {config.kernels}")
     return " ".join(words)
 
 
@@ -289,8 +297,28 @@ def compute_chunk(
     ``done(name, rows, timing)`` as each controller finishes. ``bags`` (``--bag-dir``: a
     :class:`fuzzynav.ros.bagdir.BagDir`, made by the CLI; this module never imports
     ``fuzzynav.ros``) also writes every episode as a bag ``world-<index>-<controller>``
-    (:func:`_simulate_worlds`).
+    (:func:`_simulate_worlds`). It computes with ``config.kernels`` (and restores this
+    process's backend afterwards).
     """
+    from fuzzynav import kernels  # noqa: PLC0415
+
+    before = kernels.active()
+    kernels.use(config.kernels)
+    try:
+        return _compute_chunk(config, chunk, controllers, progress, done, bags=bags)
+    finally:
+        kernels.use(before)
+
+
+def _compute_chunk(
+    config: BenchConfig,
+    chunk: int,
+    controllers: Sequence[str],
+    progress: Callable[[int], None] | None,
+    done: Callable[[str, list[list[str]], list[list[str]]], None] | None,
+    *,
+    bags: Any,
+) -> ChunkResult:
     from dataclasses import replace  # noqa: PLC0415
 
     from fuzzynav.controllers.registry import make_controller  # noqa: PLC0415
@@ -479,8 +507,12 @@ def _prepare(
             "stuck": True,
             "dynamic": 0,
             "motion": "mixed",
+            "family": "circles",
+            "kernels": "numpy",
         }
-        for key, value in mine.items():
+        # A key left out of one file (its default) is compared too: numba never resumes numpy.
+        for key in [*mine, *(k for k in defaults if k not in mine)]:
+            value = mine.get(key, defaults.get(key))
             theirs = stored.get(key, defaults.get(key))
             if theirs != value:
                 raise BenchError(
@@ -605,13 +637,22 @@ def _run_pool(
     is left as a ``.tmp`` file, removed by the next ``--resume``) and re-raises.
     """
     import multiprocessing as mp  # noqa: PLC0415
+    import os  # noqa: PLC0415
     from multiprocessing.managers import SyncManager  # noqa: PLC0415
 
+    from fuzzynav import kernels  # noqa: PLC0415
+
+    # A worker started by spawn or forkserver reads the backend from its environment; the
+    # initializer applies it (each task applies config.kernels again, see compute_chunk).
+    previous = os.environ.get(kernels.ENV)
+    os.environ[kernels.ENV] = config.kernels
     manager = SyncManager()
     manager.start(_ignore_interrupt)
     try:
         queue = manager.Queue()
-        pool = mp.get_context().Pool(min(jobs, len(tasks)), initializer=_ignore_interrupt)
+        pool = mp.get_context().Pool(
+            min(jobs, len(tasks)), initializer=_init_worker, initargs=(config.kernels,)
+        )
         try:
             pending = [pool.apply_async(_task, (config, c, n, out, queue, bags)) for c, n in tasks]
             pool.close()
@@ -629,6 +670,10 @@ def _run_pool(
             raise
     finally:
         manager.shutdown()
+        if previous is None:
+            del os.environ[kernels.ENV]
+        else:
+            os.environ[kernels.ENV] = previous
 
 
 def _stderr(line: str) -> None:
@@ -639,6 +684,14 @@ def _ignore_interrupt() -> None:
     import signal  # noqa: PLC0415
 
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+def _init_worker(backend: str) -> None:
+    """A pool worker: ignore SIGINT (the parent handles it) and compute with ``backend``."""
+    from fuzzynav import kernels  # noqa: PLC0415
+
+    _ignore_interrupt()
+    kernels.use(backend)
 
 
 def _task(  # noqa: PLR0917 - a pool task's arguments, positional
@@ -679,6 +732,11 @@ def _check_config(config: BenchConfig) -> None:
         raise BenchError(
             f"bench: motion: expected one of: {', '.join(MOTIONS)}, got {config.motion!r}"
         )
+    from fuzzynav import kernels  # noqa: PLC0415
+
+    before = kernels.active()
+    kernels.use(config.kernels)  # an unknown backend, numba missing: one line, here
+    kernels.use(before)
 
 
 def finish(config: BenchConfig, out: Path, *, plots: bool = True) -> None:
