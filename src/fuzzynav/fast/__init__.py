@@ -13,7 +13,7 @@ import importlib
 __all__ = ["install"]
 
 #: The submodules of twins, each with a ``register()``.
-AREAS: tuple[str, ...] = ()
+AREAS: tuple[str, ...] = ("sim",)
 
 
 def install() -> None:

@@ -37,6 +37,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 from numpy.typing import NDArray
 
+from fuzzynav import kernels
 from fuzzynav.controllers.base import Controller
 from fuzzynav.controllers.batched import BatchController, BatchObservation, batch_controller
 from fuzzynav.errors import InputValueError
@@ -62,7 +63,14 @@ from fuzzynav.sim.simulate import (
 from fuzzynav.sim.trajectory import BASE_COLUMNS, COMPUTE_COLUMN, OUTCOMES, Trajectory
 
 # EpisodeRules and terminal_codes live in fuzzynav.sim.rules (re-exported here).
-__all__ = ["BatchPerception", "EpisodeRules", "simulate_batch", "terminal_codes"]
+__all__ = [
+    "BatchPerception",
+    "EpisodeRules",
+    "advance_unicycles",
+    "observe_arrays",
+    "simulate_batch",
+    "terminal_codes",
+]
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.intp]
@@ -159,31 +167,24 @@ class BatchPerception:
         ``|phi_o| <= pi/2``, the first on ties, ``-1`` if none).
         """
         x, y, theta = pose
-        gx = self.goal_x - x
-        gy = self.goal_y - y
-        dx = self.obstacle_x - x[:, None]
-        dy = self.obstacle_y - y[:, None]
-        bearing = np.arctan2(dy, dx)
-        bearing -= theta[:, None]
-        np.subtract(bearing, _TWO_PI, out=bearing, where=bearing >= _PI)
-        np.add(bearing, _TWO_PI, out=bearing, where=bearing < -_PI)
-        distance = np.hypot(dx, dy)
-        width = np.arctan2(self.effective_radius, distance)
-        width *= 2.0
-        np.minimum(width, _HALF_PI, out=width)
-        rows, m = width.shape
-        if m:
-            score = np.where(self.mask, np.copysign(width, _HALF_PI - np.abs(bearing)), -np.inf)
-            best = score.argmax(axis=1)
-            threat = np.where(score[np.arange(rows), best] >= 0.0, best, -1)
-        else:
-            threat = np.full(rows, -1, dtype=np.intp)
+        observe = kernels.lookup("sim.observe", observe_arrays)
+        bearing, distance, width, threat, d_g, phi_g = observe(
+            self.goal_x,
+            self.goal_y,
+            self.obstacle_x,
+            self.obstacle_y,
+            self.effective_radius,
+            self.mask,
+            x,
+            y,
+            theta,
+        )
         return BatchObservation(
             episode=episode,
             t=t,
             dt=self.dt,
-            d_g=np.hypot(gx, gy),
-            phi_g=np.asarray(wrap_angle(np.arctan2(gy, gx) - theta), dtype=np.float64),
+            d_g=d_g,
+            phi_g=phi_g,
             v=v,
             omega=omega,
             obstacle_bearing=bearing,
@@ -196,6 +197,49 @@ class BatchPerception:
             v_max=self.v_max,
             omega_max=self.omega_max,
         )
+
+
+def observe_arrays(  # noqa: PLR0917  # the perception's arrays, in their order
+    goal_x: FloatArray,
+    goal_y: FloatArray,
+    obstacle_x: FloatArray,
+    obstacle_y: FloatArray,
+    effective_radius: FloatArray,
+    mask: BoolArray,
+    x: FloatArray,
+    y: FloatArray,
+    theta: FloatArray,
+) -> tuple[FloatArray, FloatArray, FloatArray, IntArray, FloatArray, FloatArray]:
+    """Oracle perception's geometry of all rows (:meth:`BatchPerception.observe`).
+
+    The numpy reference of the compiled twin ``sim.observe`` (:mod:`fuzzynav.fast.sim`).
+
+    Returns:
+        ``(bearing, distance, width, threat, d_g, phi_g)``: the obstacles' ``(rows, m)``
+        arrays, then the threat index, goal distance and goal bearing per row.
+    """
+    gx = goal_x - x
+    gy = goal_y - y
+    dx = obstacle_x - x[:, None]
+    dy = obstacle_y - y[:, None]
+    bearing = np.arctan2(dy, dx)
+    bearing -= theta[:, None]
+    np.subtract(bearing, _TWO_PI, out=bearing, where=bearing >= _PI)
+    np.add(bearing, _TWO_PI, out=bearing, where=bearing < -_PI)
+    distance = np.hypot(dx, dy)
+    width = np.arctan2(effective_radius, distance)
+    width *= 2.0
+    np.minimum(width, _HALF_PI, out=width)
+    rows, m = width.shape
+    if m:
+        score = np.where(mask, np.copysign(width, _HALF_PI - np.abs(bearing)), -np.inf)
+        best = score.argmax(axis=1)
+        threat = np.where(score[np.arange(rows), best] >= 0.0, best, -1)
+    else:
+        threat = np.full(rows, -1, dtype=np.intp)
+    d_g = np.hypot(gx, gy)
+    phi_g = np.asarray(wrap_angle(np.arctan2(gy, gx) - theta), dtype=np.float64)
+    return bearing, distance, width, threat, d_g, phi_g
 
 
 def simulate_batch(
@@ -357,6 +401,31 @@ def _observer(
     return BatchSensorPerception(perception, scenarios, streams, inflate).observe
 
 
+def advance_unicycles(  # noqa: PLR0917  # the loop's state, in its order
+    run: _Run,
+    k: int,
+    ids: IntArray,
+    p: BatchPerception,
+    pose: tuple[FloatArray, FloatArray, FloatArray],
+    command: tuple[FloatArray, FloatArray],
+) -> tuple[FloatArray, FloatArray, FloatArray, BoolArray]:
+    """Step the unicycle rows ``ids`` from ``k`` to ``k + 1``; record and test the ends.
+
+    The numpy reference of the compiled twin ``sim.advance`` (:mod:`fuzzynav.fast.sim`):
+    :func:`~fuzzynav.robot.kinematics.step_arrays` with the (saturated) ``command``, the
+    command at row ``k`` and the new pose at row ``k + 1`` of ``run``'s records, then
+    ``run``'s end tests at ``k + 1`` (obstacles of ``p``, where they are at ``k + 1``).
+
+    Returns:
+        The new ``(x, y, theta)`` and which rows are still running.
+    """
+    v, omega = command
+    x, y, theta = step_arrays(*pose, v, omega, p.dt)
+    run.command[:, k, ids] = v, omega
+    run.pose[:, k + 1, ids] = x, y, theta
+    return x, y, theta, run.check_ends(k + 1, ids, p, x, y) == RUNNING
+
+
 class _Run:
     """The state of one batched run: records of shape ``(max rows, n)`` plus active rows."""
 
@@ -415,7 +484,7 @@ class _Run:
             pose, clearance, p.obstacle_x, p.obstacle_y, p.obstacle_radius, p.mask
         )
 
-    def _check_ends(  # noqa: PLR0917
+    def check_ends(  # noqa: PLR0917
         self,
         k: int,
         ids: IntArray,
@@ -456,7 +525,7 @@ class _Run:
         k = 0
         robot, phi = self.robot, np.zeros(n)
         p = self._at(0, ids, p, observer)
-        running = self._check_ends(0, ids, p, x, y, theta) == RUNNING
+        running = self.check_ends(0, ids, p, x, y, theta) == RUNNING
         batch.reset(n)
         clock = time.perf_counter
         while True:
@@ -477,24 +546,27 @@ class _Run:
             cmd = batch.command(obs)
             elapsed = clock() - tic
             v, omega = self._checked(cmd.v, cmd.omega, k, ids, p)
-            if robot is None:
-                x, y, theta = step_arrays(x, y, theta, v, omega, p.dt)
-            else:
-                x, y, theta, phi, v, omega = robot.step(x, y, theta, phi, v, omega, p.dt)
-            self.command[:, k, ids] = v, omega
             self.compute[k, ids] = elapsed * 1e6 / ids.shape[0]
             if self.record_internals:
                 self._record_internals(k, ids, cmd.internals)
+            if robot is None:
+                # The step, its records and the end tests at k + 1 in one call (compiled
+                # with --kernels numba); obstacles first move to where they are at k + 1.
+                p = self._at(k + 1, ids, p, observer)
+                advance = kernels.lookup("sim.advance", advance_unicycles)
+                x, y, theta, running = advance(self, k, ids, p, (x, y, theta), (v, omega))
+                v_prev, omega_prev = v, omega
+                k += 1
+                continue
+            x, y, theta, phi, v, omega = robot.step(x, y, theta, phi, v, omega, p.dt)
+            self.command[:, k, ids] = v, omega
             v_prev, omega_prev = v, omega
             k += 1
             self.pose[:, k, ids] = x, y, theta
             p = self._at(k, ids, p, observer)
-            if robot is None:
-                running = self._check_ends(k, ids, p, x, y) == RUNNING
-            else:
-                assert self.steer is not None
-                self.steer[k, ids] = phi
-                running = self._check_ends(k, ids, p, x, y, theta) == RUNNING
+            assert self.steer is not None
+            self.steer[k, ids] = phi
+            running = self.check_ends(k, ids, p, x, y, theta) == RUNNING
 
     def _checked(
         self, v: object, omega: object, k: int, ids: IntArray, p: BatchPerception
