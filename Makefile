@@ -122,7 +122,7 @@ bench: $(STAMP) $(FLSTAMP) $(IRSTAMP)
 	FUZZYNAV_IRSIM_PYTHON=$(abspath $(IRVENV))/bin/python $(BIN)/python benchmarks/bench_lidar.py
 	$(BIN)/python benchmarks/bench_dwa.py
 	$(BIN)/python benchmarks/bench_scale.py --profile
-	$(BIN)/python benchmarks/bench_targets.py --skip-before study  # issue 12's targets: met or not
+	$(BIN)/python benchmarks/bench_targets.py --skip-before study --kernels numpy,numba  # issue 12's targets: met or not, each backend
 
 ## docs: the docs site with the API reference into out/site (strict: a warning fails it)
 docs: $(DOCSSTAMP)

@@ -4,11 +4,15 @@ Run::
 
     .venv/bin/python benchmarks/bench_targets.py [--before REF] [--bench-worlds 1000]
         [--study-worlds 500] [--rate-worlds 100] [--jobs 2] [--skip-before bench,study]
+        [--kernels numpy,numba]
 
 *before* is the package at git revision ``REF`` (default ``40d6b25``, the commit issue 12's
 speed work started from), unpacked by ``git archive`` into a temporary directory and run
-with ``PYTHONPATH`` pointing there; *after* is this working tree. Each measurement runs the
-two in turn in child processes, so both see the same machine:
+with ``PYTHONPATH`` pointing there; *numpy* and *numba* are this working tree with each
+backend of the hot loops (``$FUZZYNAV_KERNELS``, :mod:`fuzzynav.kernels`; ``--kernels``
+chooses which of the two run). Each measurement runs them in turn in child processes, so
+all see the same machine (numba's first run of a signature compiles it; the compiled code
+is cached on disk, so a warm-up child runs first):
 
 1. ``fuzzynav bench --worlds N --seed 0 --controllers fuzzy,spf,fajen-warren,apf,dwa,vfh
    --jobs J``: wall time and CPU time (user + sys of the children); target: at most 60 s
@@ -26,7 +30,8 @@ two in turn in child processes, so both see the same machine:
 When N is smaller than the target's size, the time is scaled linearly to it (marked
 "scaled"): a target is then *not* shown to be met, only estimated. ``--skip-before``
 leaves out the (slow) before run of ``bench`` or ``study``. Prints a table per part and a
-line per target saying whether it was met; writes ``benchmarks/results/targets.md``.
+line per target and backend saying whether it was met (MET / NOT MET); writes
+``benchmarks/results/targets.md``.
 """
 
 from __future__ import annotations
@@ -34,12 +39,12 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import subprocess
 import sys
-import tarfile
 import tempfile
-import time
+from collections.abc import Callable
 from pathlib import Path
+
+from peers.timing import child, unpack, verdict
 
 ROOT = Path(__file__).resolve().parent.parent
 RESULTS = ROOT / "benchmarks" / "results"
@@ -49,7 +54,17 @@ STUDY_TARGET, STUDY_AIM, STUDY_SIZE = 180.0, 90.0, 500
 LIDAR_TARGET = 5.0
 
 # Runs in a child process (the tree's package on PYTHONPATH); prints one JSON line.
-LIDAR_SNIPPET = r"""
+KERNELS = """
+try:
+    from fuzzynav import kernels
+    kernels.from_env()
+except ImportError:  # a tree from before the switch: numpy
+    pass
+"""
+
+LIDAR_SNIPPET = (
+    KERNELS
+    + r"""
 import json, time, numpy as np
 from fuzzynav.robot.types import Pose
 from fuzzynav.scenarios.model import Circle, Goal, Scenario
@@ -86,8 +101,11 @@ for _ in range(repeat):
 rays = (time.process_time() - tic) / (repeat * rows) * 1e6
 print(json.dumps({"rays": rays, "whole": whole}))
 """
+)
 
-RATE_SNIPPET = r"""
+RATE_SNIPPET = (
+    KERNELS
+    + r"""
 import json, sys, time, numpy as np
 from fuzzynav.controllers.registry import make_controller
 from fuzzynav.sensors import make_perception
@@ -105,64 +123,43 @@ cpu = time.process_time() - tic
 steps = sum(len(t) - 1 for t in out)
 print(json.dumps({"steps": steps, "cpu": cpu, "outcomes": [t.outcome for t in out]}))
 """
+)
 
 RATE_CASES = [(c, "oracle") for c in SIX.split(",")] + [
     (c, s) for s in ("sonar", "lidar") for c in ("fuzzy", "spf", "vfh")
 ]
 
 
-def unpack(ref: str, into: Path) -> Path:
-    """``git archive REF src benchmarks`` unpacked into ``into``; its ``src`` directory."""
-    data = subprocess.run(
-        ["git", "-C", str(ROOT), "archive", "--format=tar", ref, "src", "benchmarks"],
-        check=True,
-        capture_output=True,
-    ).stdout
-    tar_path = into / "tree.tar"
-    tar_path.write_bytes(data)
-    with tarfile.open(tar_path) as tar:
-        tar.extractall(into, filter="data")
-    return into / "src"
+Variant = tuple[Path, str]
+"""A tree's ``src`` directory and the backend it runs with."""
 
 
-def child(src: Path, argv: list[str], cwd: Path | None = None) -> tuple[str, float, float]:
-    """Run ``argv`` with ``src`` first on PYTHONPATH: (stdout, wall s, CPU s of the child)."""
-    env = {**os.environ, "PYTHONPATH": str(src)}
-    before = os.times()
-    tic = time.perf_counter()
-    done = subprocess.run(argv, env=env, cwd=cwd, check=True, capture_output=True, text=True)
-    wall = time.perf_counter() - tic
-    after = os.times()
-    cpu = (after.children_user - before.children_user) + (
-        after.children_system - before.children_system
-    )
-    return done.stdout, wall, cpu
-
-
-def verdict(value: float | None, target: float, scaled: bool) -> str:
-    if value is None:
-        return "not measured"
-    if value <= target:
-        return "estimated met (scaled)" if scaled else "MET"
-    return "estimated NOT met (scaled)" if scaled else "NOT MET"
-
-
-def bench_time(src: Path, worlds: int, jobs: int, work: Path) -> tuple[float, float]:
-    out = work / f"bench-{abs(hash(str(src)))}"
+def bench_time(run: Variant, worlds: int, jobs: int, work: Path) -> tuple[float, float]:
+    src, kernels = run
+    out = work / f"bench-{abs(hash(str(src)))}-{kernels}"
     argv = [sys.executable, "-m", "fuzzynav", "bench", "--worlds", str(worlds), "--seed", "0",
             "--controllers", SIX, "--jobs", str(jobs), "--out", str(out), "--no-plots",
             "--quiet"]  # fmt: skip
-    _, wall, cpu = child(src, argv)
+    _, wall, cpu = child(src, argv, kernels=kernels)
     return wall, cpu
 
 
-def study_time(src: Path, worlds: int, jobs: int, work: Path) -> tuple[float, float]:
+def study_time(run: Variant, worlds: int, jobs: int, work: Path) -> tuple[float, float]:
+    src, kernels = run
     script = src.parent / "benchmarks" / "study_sensors.py"
-    out = work / f"study-{abs(hash(str(src)))}"
+    out = work / f"study-{abs(hash(str(src)))}-{kernels}"
     argv = [sys.executable, str(script), "--worlds", str(worlds), "--jobs", str(jobs),
             "--out", str(out)]  # fmt: skip
-    _, wall, cpu = child(src, argv)
+    _, wall, cpu = child(src, argv, kernels=kernels)
     return wall, cpu
+
+
+def warm_up(src: Path) -> None:
+    """Compile (or load from numba's disk cache) every twin once, outside the timings."""
+    argv = [sys.executable, "-c", RATE_SNIPPET, "fuzzy", "oracle", "1"]
+    for name, perception in RATE_CASES:
+        argv[3:5] = [name, perception]
+        child(src, argv, kernels="numba")
 
 
 def main() -> int:  # one report, part after part
@@ -174,7 +171,11 @@ def main() -> int:  # one report, part after part
     parser.add_argument("--jobs", type=int, default=2)
     parser.add_argument("--skip-before", default="", help="comma list of: bench, study")
     parser.add_argument("--parts", default="bench,study,lidar,rates")
+    parser.add_argument(
+        "--kernels", default="numpy,numba", help="this tree's backends to run (numpy,numba)"
+    )
     args = parser.parse_args()
+    backends = [b for b in args.kernels.split(",") if b]
     parts = set(args.parts.split(","))
     skip = set(filter(None, args.skip_before.split(",")))
     load = os.getloadavg()[0]
@@ -185,23 +186,37 @@ def main() -> int:  # one report, part after part
         f"--bench-worlds {args.bench_worlds} --study-worlds {args.study_worlds} "
         f"--rate-worlds {args.rate_worlds} --jobs {args.jobs}"
         + (f" --skip-before {args.skip_before}" if skip else "")
-        + f" --parts {args.parts}`; "
+        + f" --parts {args.parts} --kernels {args.kernels}`; "
         f"{os.cpu_count()} cores, load average {load:.1f} at the start. CPU = user + sys of "
-        "the child processes. before = the package at the revision above, after = this tree.",
+        "the child processes. before = the package at the revision above; numpy, numba = "
+        "this tree with each backend of the hot loops (--kernels).",
         "",
     ]
     verdicts: list[str] = []
     with tempfile.TemporaryDirectory(prefix="fuzzynav-targets-") as tmp:
         work = Path(tmp)
         (work / "before").mkdir()
-        trees = {"before": unpack(args.before, work / "before"), "after": ROOT / "src"}
+        trees: dict[str, Variant] = {
+            "before": (unpack(args.before, work / "before", ROOT), "numpy")
+        }
+        trees |= {backend: (ROOT / "src", backend) for backend in backends}
+        if "numba" in trees:
+            warm_up(ROOT / "src")
+        after = [who for who in trees if who != "before"]
 
-        def timed(kind: str, worlds: int, size: int, run, target: float, aim: float) -> None:  # noqa: PLR0917
+        def timed(  # noqa: PLR0917
+            kind: str,
+            worlds: int,
+            size: int,
+            run: Callable[[Variant, int, int, Path], tuple[float, float]],
+            target: float,
+            aim: float,
+        ) -> None:
             rows = {}
-            for who, src in trees.items():
+            for who, variant in trees.items():
                 if who == "before" and kind in skip:
                     continue
-                rows[who] = run(src, worlds, args.jobs, work)
+                rows[who] = run(variant, worlds, args.jobs, work)
                 print(f"{kind} {who}: wall {rows[who][0]:.1f} s, CPU {rows[who][1]:.1f} s",
                       flush=True)  # fmt: skip
             scale = size / worlds
@@ -214,16 +229,18 @@ def main() -> int:  # one report, part after part
             ])  # fmt: skip
             for who, (wall, cpu) in rows.items():
                 lines.append(f"| {who} | {wall * scale:.1f} | {cpu * scale:.1f} |")
-            if len(rows) == 2:
-                ratio_wall = rows["before"][0] / rows["after"][0]
-                ratio_cpu = rows["before"][1] / rows["after"][1]
-                lines.append(f"| before / after | {ratio_wall:.1f}x | {ratio_cpu:.1f}x |")
+            for who in after:
+                if "before" in rows:
+                    ratio_wall = rows["before"][0] / rows[who][0]
+                    ratio_cpu = rows["before"][1] / rows[who][1]
+                    lines.append(f"| before / {who} | {ratio_wall:.1f}x | {ratio_cpu:.1f}x |")
             lines.append("")
-            wall_after = rows["after"][0] * scale
-            verdicts.append(
-                f"{kind}: {wall_after:.1f} s wall, target <= {target:g} s (aim {aim:g} s): "
-                + verdict(wall_after, target, scale != 1)
-            )
+            for who in after:
+                wall_after = rows[who][0] * scale
+                verdicts.append(
+                    f"{kind} ({who}): {wall_after:.1f} s wall, target <= {target:g} s "
+                    f"(aim {aim:g} s): " + verdict(wall_after, target, scale != 1)
+                )
 
         if "bench" in parts:
             timed("bench", args.bench_worlds, BENCH_SIZE, bench_time, BENCH_TARGET, BENCH_AIM)
@@ -231,22 +248,27 @@ def main() -> int:  # one report, part after part
             timed("study", args.study_worlds, STUDY_SIZE, study_time, STUDY_TARGET, STUDY_AIM)
         if "lidar" in parts:
             got = {
-                who: json.loads(child(src, [sys.executable, "-c", LIDAR_SNIPPET])[0])
-                for who, src in trees.items()
+                who: json.loads(child(src, [sys.executable, "-c", LIDAR_SNIPPET], kernels=k)[0])
+                for who, (src, k) in trees.items()
             }
             lines += [
                 "## One lidar step, 181 beams, 20 circles, 256 episodes [us per episode-step, CPU]",
                 "",
-                "| | before | after | before / after |",
-                "|---|---:|---:|---:|",
-            ]
+                "| | " + " | ".join(trees) + " | " + " | ".join(f"before / {w}" for w in after)
+                + " |",
+                "|---|" + "---:|" * (len(trees) + len(after)),
+            ]  # fmt: skip
             for key, label in (("rays", "ray casting"), ("whole", "whole perception")):
-                b, a = got["before"][key], got["after"][key]
-                lines.append(f"| {label} | {b:.1f} | {a:.1f} | {b / a:.1f}x |")
-                verdicts.append(
-                    f"lidar step ({label}): {a:.1f} us, target <= {LIDAR_TARGET:g} us: "
-                    + verdict(a, LIDAR_TARGET, False)
-                )
+                b = got["before"][key]
+                cells = [f"{got[w][key]:.1f}" for w in trees]
+                cells += [f"{b / got[w][key]:.1f}x" for w in after]
+                lines.append(f"| {label} | " + " | ".join(cells) + " |")
+                for who in after:
+                    a = got[who][key]
+                    verdicts.append(
+                        f"lidar step ({label}, {who}): {a:.1f} us, target <= "
+                        f"{LIDAR_TARGET:g} us: " + verdict(a, LIDAR_TARGET, False)
+                    )
             lines.append("")
             print("\n".join(lines[-6:]), flush=True)
         if "rates" in parts:
@@ -254,18 +276,24 @@ def main() -> int:  # one report, part after part
                 "## Robot-steps per second per core, simulate_batch, worlds "
                 f"0..{args.rate_worlds - 1}",
                 "",
-                "| controller | perception | before | after | after / before | same outcomes |",
-                "|---|---|---:|---:|---:|---|",
-            ]
+                "| controller | perception | " + " | ".join(trees) + " | "
+                + " | ".join(f"{w} / before" for w in after) + " | same outcomes |",
+                "|---|---|" + "---:|" * (len(trees) + len(after)) + "---|",
+            ]  # fmt: skip
             for name, perception in RATE_CASES:
                 argv = [sys.executable, "-c", RATE_SNIPPET, name, perception, str(args.rate_worlds)]
-                got = {who: json.loads(child(src, argv)[0]) for who, src in trees.items()}
-                b, a = (got[w]["steps"] / got[w]["cpu"] for w in ("before", "after"))
-                same = got["before"]["outcomes"] == got["after"]["outcomes"]
+                got = {
+                    who: json.loads(child(src, argv, kernels=k)[0])
+                    for who, (src, k) in trees.items()
+                }
+                rate = {w: got[w]["steps"] / got[w]["cpu"] for w in trees}
+                same = all(got[w]["outcomes"] == got["before"]["outcomes"] for w in after)
+                cells = [f"{rate[w]:,.0f}" for w in trees]
+                cells += [f"{rate[w] / rate['before']:.1f}x" for w in after]
                 lines.append(
-                    f"| {name} | {perception} | {b:,.0f} | {a:,.0f} | {a / b:.1f}x | "
-                    f"{'yes' if same else 'NO'} |"
-                )
+                    f"| {name} | {perception} | " + " | ".join(cells)
+                    + f" | {'yes' if same else 'NO'} |"
+                )  # fmt: skip
                 print(lines[-1], flush=True)
             lines.append("")
     lines += ["## Targets", "", *(f"- {v}" for v in verdicts), ""]

@@ -17,7 +17,10 @@ import sys
 import tempfile
 from pathlib import Path
 
-from bench_targets import RESULTS, child, unpack
+from peers.timing import child, unpack
+
+ROOT = Path(__file__).resolve().parent.parent
+RESULTS = ROOT / "benchmarks" / "results"
 
 SNIPPET = r"""
 import cProfile, io, pstats, sys, time
@@ -58,7 +61,7 @@ def main() -> int:
     ]
     with tempfile.TemporaryDirectory(prefix="fuzzynav-profile-") as tmp:
         (Path(tmp) / "before").mkdir()
-        trees = {"before": unpack(args.before, Path(tmp) / "before"),
+        trees = {"before": unpack(args.before, Path(tmp) / "before", ROOT),
                  "after": Path(__file__).resolve().parent.parent / "src"}  # fmt: skip
         for name, perception in CASES:
             for who, src in trees.items():

@@ -1,4 +1,9 @@
-"""Timing and machine-description helpers shared by the engine benchmark.
+"""Timing and machine-description helpers shared by the benchmarks.
+
+The child-process helpers (:func:`unpack`, :func:`child`, :func:`verdict`) serve the
+before/after scripts of issue 12 (``bench_targets.py``, ``profile_speed.py``): a git
+revision unpacked beside this tree and run in child processes, CPU time measured from the
+children's ``os.times``.
 
 (``fuzzylite_worker.py`` runs in another interpreter and keeps its own copy of
 :func:`median_call_seconds`, so that it imports nothing from this project.)
@@ -11,7 +16,9 @@ import datetime
 import os
 import platform
 import statistics
+import subprocess
 import sys
+import tarfile
 import time
 import timeit
 from collections.abc import Callable, Sequence
@@ -21,11 +28,14 @@ from typing import TypeVar
 import numpy as np
 
 __all__ = [
+    "child",
     "load_average",
     "machine_description",
     "median_block_seconds",
     "median_call_seconds",
     "once_seconds",
+    "unpack",
+    "verdict",
 ]
 
 T = TypeVar("T")
@@ -136,3 +146,51 @@ def rounds_and_machine(
     lines += ["", "Machine:", ""]
     lines += [f"- {key}: {value}" for key, value in machine.items()]
     return lines
+
+
+def unpack(ref: str, into: Path, root: Path) -> Path:
+    """``git archive REF src benchmarks`` of the repository ``root`` unpacked into ``into``.
+
+    Returns the unpacked ``src`` directory (put it first on ``PYTHONPATH``).
+    """
+    data = subprocess.run(
+        ["git", "-C", str(root), "archive", "--format=tar", ref, "src", "benchmarks"],
+        check=True,
+        capture_output=True,
+    ).stdout
+    tar_path = into / "tree.tar"
+    tar_path.write_bytes(data)
+    with tarfile.open(tar_path) as tar:
+        tar.extractall(into, filter="data")
+    return into / "src"
+
+
+def child(
+    src: Path, argv: list[str], cwd: Path | None = None, kernels: str | None = None
+) -> tuple[str, float, float]:
+    """Run ``argv`` with ``src`` first on PYTHONPATH: (stdout, wall s, CPU s of the child).
+
+    ``kernels`` sets ``$FUZZYNAV_KERNELS`` for the child (``numpy`` or ``numba``; a tree
+    older than the switch ignores it).
+    """
+    env = {**os.environ, "PYTHONPATH": str(src)}
+    if kernels is not None:
+        env["FUZZYNAV_KERNELS"] = kernels
+    before = os.times()
+    tic = time.perf_counter()
+    done = subprocess.run(argv, env=env, cwd=cwd, check=True, capture_output=True, text=True)
+    wall = time.perf_counter() - tic
+    after = os.times()
+    cpu = (after.children_user - before.children_user) + (
+        after.children_system - before.children_system
+    )
+    return done.stdout, wall, cpu
+
+
+def verdict(value: float | None, target: float, scaled: bool) -> str:
+    """``MET`` / ``NOT MET`` (``estimated ... (scaled)`` when measured on a smaller size)."""
+    if value is None:
+        return "not measured"
+    if value <= target:
+        return "estimated met (scaled)" if scaled else "MET"
+    return "estimated NOT met (scaled)" if scaled else "NOT MET"
