@@ -3,7 +3,7 @@
 Run::
 
     .venv/bin/python benchmarks/bench_scale.py [--worlds 200] [--before-worlds 10]
-        [--profile]
+        [--profile] [--kernels numpy|numba]
 
 Side by side in one process, on the worlds ``0..N-1`` of seed 0 (default spec):
 
@@ -24,6 +24,7 @@ paths. Then one lidar step (181 beams, 20 circles, 256 episodes at random poses)
 the batched perception (rays, noise, segments, observation) and its ray casting alone,
 per episode-step, against the single :class:`~fuzzynav.sensors.scan_perception.ScanPerceiver`.
 
+``--kernels numba`` runs both with the compiled twins (:mod:`fuzzynav.kernels`).
 ``--profile`` also writes cProfile's top functions (by own time) of one before and one
 after run per case to ``benchmarks/results/profile_before.txt`` and ``profile_after.txt``.
 
@@ -33,19 +34,16 @@ Writes ``benchmarks/results/scale.md``.
 from __future__ import annotations
 
 import argparse
-import cProfile
-import io
 import os
 import platform
-import pstats
 import time
-from collections.abc import Callable
 from functools import partial
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from fuzzynav import kernels
 from fuzzynav.controllers.batched import Replicated
 from fuzzynav.controllers.registry import make_controller
 from fuzzynav.robot.types import Pose
@@ -56,6 +54,8 @@ from fuzzynav.sensors.batched import BatchSensorPerception
 from fuzzynav.sim import simulate
 from fuzzynav.sim.batch import BatchPerception, simulate_batch
 from fuzzynav.worlds import WorldSpec, generate_world
+from peers.timing import cprofile_top as profile
+from peers.timing import steps_per_cpu as rate
 
 RESULTS = Path(__file__).resolve().parent / "results"
 CONTROLLERS = ("fuzzy", "spf", "fajen-warren", "apf", "dwa", "vfh")
@@ -90,22 +90,6 @@ def after(name: str, perception: str, scenarios: list[Scenario]) -> list[Any]:
     return simulate_batch(
         scenarios, make_controller(name), perception=make_perception(perception), rngs=rngs
     )
-
-
-def rate(run: Callable[[], list[Any]]) -> tuple[int, float, list[Any]]:
-    tic = time.process_time()
-    trajectories = run()
-    cpu = time.process_time() - tic
-    return sum(len(t) - 1 for t in trajectories), cpu, trajectories
-
-
-def profile(run: Callable[[], object], title: str, lines: int = 12) -> str:
-    prof = cProfile.Profile()
-    prof.runcall(run)
-    out = io.StringIO()
-    pstats.Stats(prof, stream=out).sort_stats("tottime").print_stats(lines)
-    body = "\n".join(line for line in out.getvalue().splitlines() if line.strip())
-    return f"## {title}\n\n```\n{body}\n```\n"
 
 
 def lidar_step(rows: int = 256, circles: int = 20, repeat: int = 20) -> list[str]:
@@ -175,14 +159,17 @@ def main() -> None:
     parser.add_argument("--controllers", default=",".join(CONTROLLERS))
     parser.add_argument("--perceptions", default=",".join(PERCEPTIONS))
     parser.add_argument("--profile", action="store_true")
+    parser.add_argument("--kernels", choices=kernels.BACKENDS, default="numpy")
     args = parser.parse_args()
+    kernels.use(args.kernels)
     scenarios = [generate_world(WorldSpec(), 0, i).scenario for i in range(args.worlds)]
     few = scenarios[: args.before_worlds]
     lines = [
         "# Batched dwa, vfh and sensors against the per-episode paths (issue 12)",
         "",
         f"Command: `.venv/bin/python benchmarks/bench_scale.py --worlds {args.worlds} "
-        f"--before-worlds {args.before_worlds}`. Robot-steps per second per core (CPU time); "
+        f"--before-worlds {args.before_worlds} --kernels {args.kernels}`. "
+        "Robot-steps per second per core (CPU time); "
         f"before on worlds 0..{len(few) - 1}, after on 0..{len(scenarios) - 1} in one batch; "
         f"{platform.python_implementation()} {platform.python_version()}, numpy "
         f"{np.__version__}, {os.cpu_count()} cores; load average at the start "

@@ -12,9 +12,12 @@ children's ``os.times``.
 from __future__ import annotations
 
 import argparse
+import cProfile
 import datetime
+import io
 import os
 import platform
+import pstats
 import statistics
 import subprocess
 import sys
@@ -23,17 +26,19 @@ import time
 import timeit
 from collections.abc import Callable, Sequence
 from pathlib import Path
-from typing import TypeVar
+from typing import Any, TypeVar
 
 import numpy as np
 
 __all__ = [
     "child",
+    "cprofile_top",
     "load_average",
     "machine_description",
     "median_block_seconds",
     "median_call_seconds",
     "once_seconds",
+    "steps_per_cpu",
     "unpack",
     "verdict",
 ]
@@ -194,3 +199,21 @@ def verdict(value: float | None, target: float, scaled: bool) -> str:
     if value <= target:
         return "estimated met (scaled)" if scaled else "MET"
     return "estimated NOT met (scaled)" if scaled else "NOT MET"
+
+
+def steps_per_cpu(run: Callable[[], list[Any]]) -> tuple[int, float, list[Any]]:
+    """``run()`` (trajectories): its robot-steps, the process CPU seconds it took, and them."""
+    tic = time.process_time()
+    trajectories = run()
+    cpu = time.process_time() - tic
+    return sum(len(t) - 1 for t in trajectories), cpu, trajectories
+
+
+def cprofile_top(run: Callable[[], object], title: str, lines: int = 12) -> str:
+    """A markdown section: cProfile's ``lines`` top functions by own time of ``run()``."""
+    prof = cProfile.Profile()
+    prof.runcall(run)
+    out = io.StringIO()
+    pstats.Stats(prof, stream=out).sort_stats("tottime").print_stats(lines)
+    body = "\n".join(line for line in out.getvalue().splitlines() if line.strip())
+    return f"## {title}\n\n```\n{body}\n```\n"
