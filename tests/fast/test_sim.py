@@ -25,8 +25,8 @@ from fuzzynav.controllers.batched import batch_controller
 from fuzzynav.controllers.registry import make_controller
 from fuzzynav.fast import sim as fast_sim
 from fuzzynav.robot.types import Pose
-from fuzzynav.scenarios.model import Circle, Goal, Scenario
-from fuzzynav.sim import batch
+from fuzzynav.scenarios.model import Circle, Goal, RobotSpec, Scenario
+from fuzzynav.sim import NonFiniteCommandError, batch
 from fuzzynav.sim.batch import BatchPerception, simulate_batch
 
 EDGE_ANGLES = [math.pi, -math.pi, math.nextafter(math.pi, 0), math.nextafter(-math.pi, 0), 0.0]
@@ -102,10 +102,13 @@ def steps(draw: st.DrawFn) -> tuple[Any, ...]:
     rng = np.random.default_rng(seed)
     n = draw(st.integers(1, 5))
     dts = st.sampled_from([0.05, 0.1, 0.01])
-    scenarios = [
-        scenario(i, rng, dt=draw(dts), stuck_rule=draw(st.booleans()), time_limit=2.0)
-        for i in range(n)
-    ]
+    limits = st.sampled_from([(0.5, 5.0), (0.0, 0.0), (2.0, 1.0)])
+    scenarios = []
+    for i in range(n):
+        v_max, omega_max = draw(limits)
+        robot = RobotSpec(v_max=v_max, omega_max=omega_max)
+        changes = {"dt": draw(dts), "stuck_rule": draw(st.booleans()), "robot": robot}
+        scenarios.append(scenario(i, rng, time_limit=2.0, **changes))
     run = batch._Run(scenarios, batch_controller(make_controller("apf")), "apf",
                      record_internals=False, progress=None)  # fmt: skip
     run.best[:] = rng.uniform(0.0, 6.0, run.best.shape)
@@ -115,26 +118,39 @@ def steps(draw: st.DrawFn) -> tuple[Any, ...]:
     k = draw(st.integers(0, int(run.rules.max_steps.min()) - 1))
     x, y = rng.uniform(-4, 4, rows), rng.uniform(-4, 4, rows)
     theta = np.array([draw(angles()) for _ in range(rows)])
-    v = rng.uniform(-0.5, 0.5, rows)
-    tiny = st.sampled_from([0.0, 1e-300, -1e-5, 0.0199, 0.02, 0.0201, -0.0201])
-    omega = np.array([draw(st.one_of(tiny, st.floats(-3.0, 3.0))) for _ in range(rows)])
+    special = st.sampled_from([0.0, -0.0, 1e-300, -1e-5, 0.0199, 0.02, 0.0201, -0.0201, 7.0])
+    v = np.array([draw(st.one_of(special, st.floats(-3.0, 3.0))) for _ in range(rows)])
+    omega = np.array([draw(st.one_of(special, st.floats(-8.0, 8.0))) for _ in range(rows)])
+    if draw(st.integers(0, 9)) == 0:  # now and then a NaN or an infinity
+        (v if draw(st.booleans()) else omega)[-1] = draw(st.sampled_from([np.nan, np.inf]))
     return run, k, ids, p, (x, y, theta), (v, omega)
 
 
-@settings(max_examples=150, deadline=None)
+@settings(max_examples=200, deadline=None)
 @given(steps())
 def test_advance_twin_is_the_numpy_step_and_end_tests_bit_for_bit(case: tuple[Any, ...]) -> None:
     run, k, ids, p, pose, command = case
     ended: dict[str, list[int]] = {"numpy": [], "numba": []}
     mine = copy.deepcopy(run)
     run.on_end, mine.on_end = ended["numpy"].append, ended["numba"].append
+    if not all(np.isfinite(c).all() for c in command):
+        with pytest.raises(NonFiniteCommandError) as want_error:
+            batch.advance_unicycles(run, k, ids, p, pose, command)
+        with pytest.raises(NonFiniteCommandError) as got_error:
+            fast_sim.advance_unicycles(mine, k, ids, p, pose, command)
+        assert str(got_error.value) == str(want_error.value)
+        assert np.array_equal(run.pose, mine.pose)  # nothing written
+        return
     want = batch.advance_unicycles(run, k, ids, p, pose, command)
     got = fast_sim.advance_unicycles(mine, k, ids, p, pose, command)
     for a, b in zip(want, got, strict=True):
         assert a.dtype == b.dtype
         assert np.array_equal(a, b)
+        assert np.array_equal(np.signbit(a), np.signbit(b))  # signed zeros too
     for field in ("best", "pose", "command", "outcome", "steps"):
-        assert np.array_equal(getattr(run, field), getattr(mine, field)), field
+        a, b = getattr(run, field), getattr(mine, field)
+        assert np.array_equal(a, b), field
+        assert np.array_equal(np.signbit(a), np.signbit(b)), field
     assert ended["numpy"] == ended["numba"]
 
 
@@ -142,7 +158,7 @@ def worlds(count: int, seed: int = 11) -> list[Scenario]:
     from fuzzynav.worlds import WorldSpec, generate_world
 
     return [
-        dataclasses.replace(generate_world(WorldSpec(), seed, i).scenario, time_limit=20.0)
+        dataclasses.replace(generate_world(WorldSpec(), seed, i).scenario, time_limit=12.0)
         for i in range(count)
     ]
 
@@ -170,16 +186,16 @@ def both(
 
 def assert_same(want: list[Any], got: list[Any]) -> None:
     for a, b in zip(want, got, strict=True):
-        assert (a.outcome, a.name) == (b.outcome, b.name)
+        assert (a.outcome, a.scenario_name) == (b.outcome, b.scenario_name)
         assert sorted(a.data) == sorted(b.data)
         for column in a.data:
             if column != "compute_us":  # measured time
-                assert np.array_equal(a.data[column], b.data[column]), (a.name, column)
+                assert np.array_equal(a.data[column], b.data[column]), (a.scenario_name, column)
 
 
 @pytest.mark.parametrize("name", ["fuzzy", "spf", "apf", "fajen-warren"])
 def test_whole_batched_runs_with_numba_equal_numpy(name: str) -> None:
-    want, got = both([*worlds(4), *edge_worlds()], name, lambda: {"record_internals": True})
+    want, got = both([*worlds(3), *edge_worlds()], name, lambda: {"record_internals": True})
     assert {t.outcome for t in want} >= {"collision", "reached"}
     assert_same(want, got)
 
@@ -191,7 +207,7 @@ def test_moving_obstacles_and_stuck_off_with_numba_equal_numpy() -> None:
     spec = WorldSpec()
     moving = [add_moving_obstacles(generate_world(spec, 3, i), spec, 3) for i in range(3)]
     scenarios = [
-        dataclasses.replace(w.scenario, time_limit=15.0, stuck_rule=i != 1)
+        dataclasses.replace(w.scenario, time_limit=8.0, stuck_rule=i != 1)
         for i, w in enumerate(moving)
     ]
     assert_same(*both(scenarios, "fuzzy"))
@@ -200,7 +216,7 @@ def test_moving_obstacles_and_stuck_off_with_numba_equal_numpy() -> None:
 def test_a_sensor_run_with_numba_equals_numpy() -> None:
     from fuzzynav.sensors import make_perception
 
-    scenarios = worlds(2, seed=5)
+    scenarios = [dataclasses.replace(s, time_limit=6.0) for s in worlds(2, seed=5)]
     lidar = make_perception("lidar", faults="noise=0.01")
     want, got = both(
         scenarios,

@@ -8,7 +8,8 @@ Two twins, each replacing a numpy reference in :mod:`fuzzynav.sim.batch`:
   differs from numpy's vectorised one in the last bit; numpy's is elementwise, so stacking
   changes nothing); a second compiled pass folds the bearings, caps the widths, picks the
   threat and wraps the goal bearing.
-* ``sim.advance`` (:func:`fuzzynav.sim.batch.advance_unicycles`): the exact unicycle step
+* ``sim.advance`` (:func:`fuzzynav.sim.batch.advance_unicycles`): the commands' check
+  and saturation, the exact unicycle step
   (:func:`fuzzynav.robot.kinematics.step_arrays`), the records of the command and pose,
   the best-distance ring, the clearance and the end tests
   (:meth:`fuzzynav.sim.rules.EpisodeRules.conditions`, in
@@ -127,7 +128,7 @@ def observe_arrays(  # noqa: PLR0917  # the reference's signature
 @numba.njit(cache=True)
 def _advance(  # type: ignore[no-untyped-def]  # noqa: PLR0917
     x, y, theta, v, omega, dt, ids, k, goal_x, goal_y, ox, oy, radius, mask, robot_radius,
-    best, max_steps, stuck_steps, stuck_progress, tolerance, stuck_rule,
+    v_max, omega_max, best, max_steps, stuck_steps, stuck_progress, tolerance, stuck_rule,
     pose, command, outcome, steps,
 ):  # fmt: skip
     rows, m = ox.shape
@@ -136,11 +137,24 @@ def _advance(  # type: ignore[no-untyped-def]  # noqa: PLR0917
     x1 = np.empty(rows)
     y1 = np.empty(rows)
     t1 = np.empty(rows)
+    v1 = np.empty(rows)
+    w1 = np.empty(rows)
     running = np.empty(rows, dtype=np.bool_)
+    for i in range(rows):  # nothing is written before every command is known finite
+        if not (math.isfinite(v[i]) and math.isfinite(omega[i])):
+            return x1, y1, t1, v1, w1, running, 0, i
     ended = 0
     for i in range(rows):
         e = ids[i]
-        vi, wi, dti = v[i], omega[i], dt[i]
+        # saturation: numpy's maximum / minimum (the second operand on ties: signed zeros)
+        lo = -v_max[i]
+        vi = v[i] if v[i] > lo else lo
+        vi = vi if vi < v_max[i] else v_max[i]
+        lo = -omega_max[i]
+        wi = omega[i] if omega[i] > lo else lo
+        wi = wi if wi < omega_max[i] else omega_max[i]
+        dti = dt[i]
+        v1[i], w1[i] = vi, wi
         # step_arrays
         h = 0.5 * wi * dti
         h2 = h * h
@@ -184,23 +198,27 @@ def _advance(  # type: ignore[no-untyped-def]  # noqa: PLR0917
             outcome[e] = code
             steps[e] = k1
             ended += 1
-    return x1, y1, t1, running, ended
+    return x1, y1, t1, v1, w1, running, ended, -1
 
 
 def advance_unicycles(  # noqa: PLR0917  # the reference's signature
     run: Any, k: int, ids: Any, p: Any, pose: tuple[Any, Any, Any], command: tuple[Any, Any]
-) -> tuple[Any, Any, Any, Any]:
+) -> tuple[Any, Any, Any, Any, Any, Any]:
     """The twin of :func:`fuzzynav.sim.batch.advance_unicycles` (same arguments, results)."""
+    v, omega = run.commands(*command, k, ids)
     rules = run.rules
-    x, y, theta, running, ended = _advance(
-        *pose, *command, p.dt, ids, k, p.goal_x, p.goal_y, p.obstacle_x, p.obstacle_y,
-        p.obstacle_radius, p.mask, p.robot_radius, run.best,
+    x, y, theta, v, omega, running, ended, bad = _advance(
+        *pose, v, omega, p.dt, ids, k, p.goal_x, p.goal_y, p.obstacle_x, p.obstacle_y,
+        p.obstacle_radius, p.mask, p.robot_radius, p.v_max, p.omega_max, run.best,
         rules.max_steps, rules.stuck_steps, rules.stuck_progress, rules.tolerance,
         rules.stuck_rule, run.pose, run.command, run.outcome, run.steps,
     )  # fmt: skip
+    if bad >= 0:
+        run.checked(*command, k, ids, p)  # raises the numpy path's NonFiniteCommandError
+        raise AssertionError(f"sim.advance: row {bad}: a non-finite command passed the check")
     if ended and run.on_end is not None:
         run.on_end(int(ended))
-    return x, y, theta, running
+    return x, y, theta, v, omega, running
 
 
 def register() -> None:

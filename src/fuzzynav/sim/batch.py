@@ -407,23 +407,27 @@ def advance_unicycles(  # noqa: PLR0917  # the loop's state, in its order
     ids: IntArray,
     p: BatchPerception,
     pose: tuple[FloatArray, FloatArray, FloatArray],
-    command: tuple[FloatArray, FloatArray],
-) -> tuple[FloatArray, FloatArray, FloatArray, BoolArray]:
+    command: tuple[object, object],
+) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray, BoolArray]:
     """Step the unicycle rows ``ids`` from ``k`` to ``k + 1``; record and test the ends.
 
     The numpy reference of the compiled twin ``sim.advance`` (:mod:`fuzzynav.fast.sim`):
-    :func:`~fuzzynav.robot.kinematics.step_arrays` with the (saturated) ``command``, the
-    command at row ``k`` and the new pose at row ``k + 1`` of ``run``'s records, then
-    ``run``'s end tests at ``k + 1`` (obstacles of ``p``, where they are at ``k + 1``).
+    the controller's ``command`` checked and saturated (``run.checked``), the step
+    (:func:`~fuzzynav.robot.kinematics.step_arrays`), the command at row ``k`` and the new
+    pose at row ``k + 1`` of ``run``'s records, then ``run``'s end tests at ``k + 1``
+    (obstacles of ``p``, where they are at ``k + 1``).
 
     Returns:
-        The new ``(x, y, theta)`` and which rows are still running.
+        The new ``(x, y, theta)``, the saturated ``(v, omega)`` and which rows still run.
+
+    Raises:
+        NonFiniteCommandError, SimulationError: as ``run.checked``.
     """
-    v, omega = command
+    v, omega = run.checked(*command, k, ids, p)
     x, y, theta = step_arrays(*pose, v, omega, p.dt)
     run.command[:, k, ids] = v, omega
     run.pose[:, k + 1, ids] = x, y, theta
-    return x, y, theta, run.check_ends(k + 1, ids, p, x, y) == RUNNING
+    return x, y, theta, v, omega, run.check_ends(k + 1, ids, p, x, y) == RUNNING
 
 
 class _Run:
@@ -445,6 +449,8 @@ class _Run:
         self.record_internals = record_internals
         n = len(scenarios)
         self.rules = EpisodeRules.stack([EpisodeRules.from_scenario(s) for s in scenarios])
+        self._rules_of: IntArray | None = None  # the rows of _rules, the rules' subset
+        self._rules = self.rules
         rows_max = int(self.rules.max_steps.max()) + 1
         self.ring = int(self.rules.stuck_steps.max()) + 1  # best_{k-W} is in a ring of W+1
         self.best = np.zeros((self.ring, n))
@@ -499,7 +505,9 @@ class _Run:
             self.best[slot, ids] = d_g
         else:
             self.best[slot, ids] = np.minimum(d_g, self.best[(k - 1) % self.ring, ids])
-        rules = self.rules.subset(ids)
+        if ids is not self._rules_of:  # the rows change only when episodes end
+            self._rules_of, self._rules = ids, self.rules.subset(ids)
+        rules = self._rules
         then = self.best[(k - rules.stuck_steps) % self.ring, ids]
         clearance = p.clearance(x, y) if theta is None else self._clearance(ids, p, (x, y, theta))
         codes = terminal_codes(rules.conditions(k, clearance, d_g, then, self.best[slot, ids]))
@@ -545,43 +553,35 @@ class _Run:
             tic = clock()
             cmd = batch.command(obs)
             elapsed = clock() - tic
-            v, omega = self._checked(cmd.v, cmd.omega, k, ids, p)
+            if robot is None:
+                # Saturation, the step, its records and the end tests at k + 1 in one call
+                # (compiled with --kernels numba); obstacles first move to where they are
+                # at k + 1.
+                p = self._at(k + 1, ids, p, observer)
+                advance = kernels.lookup("sim.advance", advance_unicycles)
+                x, y, theta, v_prev, omega_prev, running = advance(
+                    self, k, ids, p, (x, y, theta), (cmd.v, cmd.omega)
+                )
+            else:
+                v, omega = self.checked(cmd.v, cmd.omega, k, ids, p)
+                x, y, theta, phi, v, omega = robot.step(x, y, theta, phi, v, omega, p.dt)
+                self.command[:, k, ids] = v, omega
+                v_prev, omega_prev = v, omega
+                self.pose[:, k + 1, ids] = x, y, theta
+                p = self._at(k + 1, ids, p, observer)
+                assert self.steer is not None
+                self.steer[k + 1, ids] = phi
+                running = self.check_ends(k + 1, ids, p, x, y, theta) == RUNNING
             self.compute[k, ids] = elapsed * 1e6 / ids.shape[0]
             if self.record_internals:
                 self._record_internals(k, ids, cmd.internals)
-            if robot is None:
-                # The step, its records and the end tests at k + 1 in one call (compiled
-                # with --kernels numba); obstacles first move to where they are at k + 1.
-                p = self._at(k + 1, ids, p, observer)
-                advance = kernels.lookup("sim.advance", advance_unicycles)
-                x, y, theta, running = advance(self, k, ids, p, (x, y, theta), (v, omega))
-                v_prev, omega_prev = v, omega
-                k += 1
-                continue
-            x, y, theta, phi, v, omega = robot.step(x, y, theta, phi, v, omega, p.dt)
-            self.command[:, k, ids] = v, omega
-            v_prev, omega_prev = v, omega
             k += 1
-            self.pose[:, k, ids] = x, y, theta
-            p = self._at(k, ids, p, observer)
-            assert self.steer is not None
-            self.steer[k, ids] = phi
-            running = self.check_ends(k, ids, p, x, y, theta) == RUNNING
 
-    def _checked(
+    def checked(
         self, v: object, omega: object, k: int, ids: IntArray, p: BatchPerception
     ) -> tuple[FloatArray, FloatArray]:
-        rows = ids.shape[0]
-        try:
-            va = np.asarray(v, dtype=np.float64)
-            wa = np.asarray(omega, dtype=np.float64)
-        except (TypeError, ValueError):
-            va = wa = np.zeros(0)
-        if va.shape != (rows,) or wa.shape != (rows,):
-            raise SimulationError(
-                f"simulate_batch: controller {self.name!r} at step {k}: expected v and "
-                f"omega of shape ({rows},), got {np.shape(va)} and {np.shape(wa)}"
-            )
+        """The controller's commands as arrays, refused when not finite, saturated."""
+        va, wa = self.commands(v, omega, k, ids)
         bad = ~(np.isfinite(va) & np.isfinite(wa))
         if bad.any():
             j = int(np.argmax(bad))
@@ -593,6 +593,23 @@ class _Run:
             )
         va = np.minimum(np.maximum(va, -p.v_max), p.v_max)
         wa = np.minimum(np.maximum(wa, -p.omega_max), p.omega_max)
+        return va, wa
+
+    def commands(
+        self, v: object, omega: object, k: int, ids: IntArray
+    ) -> tuple[FloatArray, FloatArray]:
+        """``v`` and ``omega`` as float arrays of shape ``(rows,)`` (else SimulationError)."""
+        rows = ids.shape[0]
+        try:
+            va = np.asarray(v, dtype=np.float64)
+            wa = np.asarray(omega, dtype=np.float64)
+        except (TypeError, ValueError):
+            va = wa = np.zeros(0)
+        if va.shape != (rows,) or wa.shape != (rows,):
+            raise SimulationError(
+                f"simulate_batch: controller {self.name!r} at step {k}: expected v and "
+                f"omega of shape ({rows},), got {np.shape(va)} and {np.shape(wa)}"
+            )
         return va, wa
 
     def _record_internals(self, k: int, ids: IntArray, internals: object) -> None:
