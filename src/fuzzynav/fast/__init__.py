@@ -19,6 +19,7 @@ AREAS: tuple[str, ...] = (
     "controllers",  # fuzzynav.fast.controllers: the batched controllers' column loops
     "dwa",  # fuzzynav.fast.dwa: the batched dynamic window
     "vfh",  # fuzzynav.fast.vfh: the batched vector field histogram
+    "sim",  # fuzzynav.fast.sim: the batched simulator's observe and advance
 )
 
 

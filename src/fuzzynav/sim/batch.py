@@ -37,6 +37,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 from numpy.typing import NDArray
 
+from fuzzynav import kernels
 from fuzzynav.controllers.base import Controller
 from fuzzynav.controllers.batched import BatchController, BatchObservation, batch_controller
 from fuzzynav.errors import InputValueError
@@ -61,7 +62,14 @@ from fuzzynav.sim.simulate import (
 from fuzzynav.sim.trajectory import BASE_COLUMNS, COMPUTE_COLUMN, OUTCOMES, Trajectory
 
 # EpisodeRules and terminal_codes live in fuzzynav.sim.rules (re-exported here).
-__all__ = ["BatchPerception", "EpisodeRules", "simulate_batch", "terminal_codes"]
+__all__ = [
+    "BatchPerception",
+    "EpisodeRules",
+    "advance_unicycles",
+    "observe_arrays",
+    "simulate_batch",
+    "terminal_codes",
+]
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.intp]
@@ -158,31 +166,24 @@ class BatchPerception:
         ``|phi_o| <= pi/2``, the first on ties, ``-1`` if none).
         """
         x, y, theta = pose
-        gx = self.goal_x - x
-        gy = self.goal_y - y
-        dx = self.obstacle_x - x[:, None]
-        dy = self.obstacle_y - y[:, None]
-        bearing = np.arctan2(dy, dx)
-        bearing -= theta[:, None]
-        np.subtract(bearing, _TWO_PI, out=bearing, where=bearing >= _PI)
-        np.add(bearing, _TWO_PI, out=bearing, where=bearing < -_PI)
-        distance = np.hypot(dx, dy)
-        width = np.arctan2(self.effective_radius, distance)
-        width *= 2.0
-        np.minimum(width, _HALF_PI, out=width)
-        rows, m = width.shape
-        if m:
-            score = np.where(self.mask, np.copysign(width, _HALF_PI - np.abs(bearing)), -np.inf)
-            best = score.argmax(axis=1)
-            threat = np.where(score[np.arange(rows), best] >= 0.0, best, -1)
-        else:
-            threat = np.full(rows, -1, dtype=np.intp)
+        observe = kernels.lookup("sim.observe", observe_arrays)
+        bearing, distance, width, threat, d_g, phi_g = observe(
+            self.goal_x,
+            self.goal_y,
+            self.obstacle_x,
+            self.obstacle_y,
+            self.effective_radius,
+            self.mask,
+            x,
+            y,
+            theta,
+        )
         return BatchObservation(
             episode=episode,
             t=t,
             dt=self.dt,
-            d_g=np.hypot(gx, gy),
-            phi_g=np.asarray(wrap_angle(np.arctan2(gy, gx) - theta), dtype=np.float64),
+            d_g=d_g,
+            phi_g=phi_g,
             v=v,
             omega=omega,
             obstacle_bearing=bearing,
@@ -195,6 +196,49 @@ class BatchPerception:
             v_max=self.v_max,
             omega_max=self.omega_max,
         )
+
+
+def observe_arrays(  # noqa: PLR0917  # the perception's arrays, in their order
+    goal_x: FloatArray,
+    goal_y: FloatArray,
+    obstacle_x: FloatArray,
+    obstacle_y: FloatArray,
+    effective_radius: FloatArray,
+    mask: BoolArray,
+    x: FloatArray,
+    y: FloatArray,
+    theta: FloatArray,
+) -> tuple[FloatArray, FloatArray, FloatArray, IntArray, FloatArray, FloatArray]:
+    """Oracle perception's geometry of all rows (:meth:`BatchPerception.observe`).
+
+    The numpy reference of the compiled twin ``sim.observe`` (:mod:`fuzzynav.fast.sim`).
+
+    Returns:
+        ``(bearing, distance, width, threat, d_g, phi_g)``: the obstacles' ``(rows, m)``
+        arrays, then the threat index, goal distance and goal bearing per row.
+    """
+    gx = goal_x - x
+    gy = goal_y - y
+    dx = obstacle_x - x[:, None]
+    dy = obstacle_y - y[:, None]
+    bearing = np.arctan2(dy, dx)
+    bearing -= theta[:, None]
+    np.subtract(bearing, _TWO_PI, out=bearing, where=bearing >= _PI)
+    np.add(bearing, _TWO_PI, out=bearing, where=bearing < -_PI)
+    distance = np.hypot(dx, dy)
+    width = np.arctan2(effective_radius, distance)
+    width *= 2.0
+    np.minimum(width, _HALF_PI, out=width)
+    rows, m = width.shape
+    if m:
+        score = np.where(mask, np.copysign(width, _HALF_PI - np.abs(bearing)), -np.inf)
+        best = score.argmax(axis=1)
+        threat = np.where(score[np.arange(rows), best] >= 0.0, best, -1)
+    else:
+        threat = np.full(rows, -1, dtype=np.intp)
+    d_g = np.hypot(gx, gy)
+    phi_g = np.asarray(wrap_angle(np.arctan2(gy, gx) - theta), dtype=np.float64)
+    return bearing, distance, width, threat, d_g, phi_g
 
 
 def simulate_batch(
@@ -337,6 +381,35 @@ def _observer(
     return BatchSensorPerception(perception, scenarios, streams, inflate).observe
 
 
+def advance_unicycles(  # noqa: PLR0917  # the loop's state, in its order
+    run: _Run,
+    k: int,
+    ids: IntArray,
+    p: BatchPerception,
+    pose: tuple[FloatArray, FloatArray, FloatArray],
+    command: tuple[object, object],
+) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray, BoolArray]:
+    """Step the unicycle rows ``ids`` from ``k`` to ``k + 1``; record and test the ends.
+
+    The numpy reference of the compiled twin ``sim.advance`` (:mod:`fuzzynav.fast.sim`):
+    the controller's ``command`` checked and saturated (``run.checked``), the step
+    (:func:`~fuzzynav.robot.kinematics.step_arrays`), the command at row ``k`` and the new
+    pose at row ``k + 1`` of ``run``'s records, then ``run``'s end tests at ``k + 1``
+    (obstacles of ``p``, where they are at ``k + 1``).
+
+    Returns:
+        The new ``(x, y, theta)``, the saturated ``(v, omega)`` and which rows still run.
+
+    Raises:
+        NonFiniteCommandError, SimulationError: as ``run.checked``.
+    """
+    v, omega = run.checked(*command, k, ids, p)
+    x, y, theta = step_arrays(*pose, v, omega, p.dt)
+    run.command[:, k, ids] = v, omega
+    run.pose[:, k + 1, ids] = x, y, theta
+    return x, y, theta, v, omega, run.check_ends(k + 1, ids, p, x, y) == RUNNING
+
+
 class _Run:
     """The state of one batched run: records of shape ``(max rows, n)`` plus active rows."""
 
@@ -356,6 +429,8 @@ class _Run:
         self.record_internals = record_internals
         n = len(scenarios)
         self.rules = EpisodeRules.stack([EpisodeRules.from_scenario(s) for s in scenarios])
+        self._rules_of: IntArray | None = None  # the rows of _rules, the rules' subset
+        self._rules = self.rules
         rows_max = int(self.rules.max_steps.max()) + 1
         self.ring = int(self.rules.stuck_steps.max()) + 1  # best_{k-W} is in a ring of W+1
         self.best = np.zeros((self.ring, n))
@@ -373,15 +448,25 @@ class _Run:
         self.plan: MotionPlan | None = None
 
     def _at(
-        self, k: int, ids: IntArray, p: BatchPerception, observer: Observer | None
+        self,
+        k: int,
+        ids: IntArray,
+        p: BatchPerception,
+        observer: Observer | None,
+        v_last: FloatArray | None = None,
     ) -> BatchPerception:
-        """``p`` (and a sensor ``observer``) with the obstacles where they are at ``t_k``."""
+        """``p`` (and a sensor ``observer``) with the obstacles where they are at ``t_k``.
+
+        A reactive crowd sees the robot at ``t_{k-1}`` setting off at its command ``v``
+        there: ``v_last`` when that command is not yet recorded (the fused step records it
+        after the obstacles have moved).
+        """
         if self.plan is None:
             return p
         seen = None
         if self.plan.reactive and k:  # the robot at t_{k-1}, setting off at its command v
             x, y, theta = self.pose[:, k - 1, ids]
-            v = self.command[0, k - 1, ids]
+            v = self.command[0, k - 1, ids] if v_last is None else v_last
             seen = np.stack((x, y, v * np.cos(theta), v * np.sin(theta)), axis=1)
         cx, cy = self.plan.positions(k * p.dt, ids, seen)
         move = getattr(getattr(observer, "__self__", None), "move_circles", None)
@@ -400,7 +485,7 @@ class _Run:
             pose, clearance, p.obstacle_x, p.obstacle_y, p.obstacle_radius, p.mask
         )
 
-    def _check_ends(  # noqa: PLR0917
+    def check_ends(  # noqa: PLR0917
         self,
         k: int,
         ids: IntArray,
@@ -415,7 +500,9 @@ class _Run:
             self.best[slot, ids] = d_g
         else:
             self.best[slot, ids] = np.minimum(d_g, self.best[(k - 1) % self.ring, ids])
-        rules = self.rules.subset(ids)
+        if ids is not self._rules_of:  # the rows change only when episodes end
+            self._rules_of, self._rules = ids, self.rules.subset(ids)
+        rules = self._rules
         then = self.best[(k - rules.stuck_steps) % self.ring, ids]
         clearance = p.clearance(x, y) if theta is None else self._clearance(ids, p, (x, y, theta))
         codes = terminal_codes(rules.conditions(k, clearance, d_g, then, self.best[slot, ids]))
@@ -441,7 +528,7 @@ class _Run:
         k = 0
         robot, phi = self.robot, np.zeros(n)
         p = self._at(0, ids, p, observer)
-        running = self._check_ends(0, ids, p, x, y, theta) == RUNNING
+        running = self.check_ends(0, ids, p, x, y, theta) == RUNNING
         batch.reset(n)
         clock = time.perf_counter
         while True:
@@ -461,40 +548,40 @@ class _Run:
             tic = clock()
             cmd = batch.command(obs)
             elapsed = clock() - tic
-            v, omega = self._checked(cmd.v, cmd.omega, k, ids, p)
             if robot is None:
-                x, y, theta = step_arrays(x, y, theta, v, omega, p.dt)
+                # Saturation, the step, its records and the end tests at k + 1 in one call
+                # (compiled with --kernels numba); obstacles first move to where they are
+                # at k + 1.
+                v_last = None
+                if self.plan is not None and self.plan.reactive:  # the command it sets off at
+                    v_last = np.asarray(cmd.v, dtype=np.float64)
+                    if v_last.shape == ids.shape:  # else the step below says what is wrong
+                        v_last = np.minimum(np.maximum(v_last, -p.v_max), p.v_max)
+                p = self._at(k + 1, ids, p, observer, v_last)
+                advance = kernels.lookup("sim.advance", advance_unicycles)
+                x, y, theta, v_prev, omega_prev, running = advance(
+                    self, k, ids, p, (x, y, theta), (cmd.v, cmd.omega)
+                )
             else:
+                v, omega = self.checked(cmd.v, cmd.omega, k, ids, p)
                 x, y, theta, phi, v, omega = robot.step(x, y, theta, phi, v, omega, p.dt)
-            self.command[:, k, ids] = v, omega
+                self.command[:, k, ids] = v, omega
+                v_prev, omega_prev = v, omega
+                self.pose[:, k + 1, ids] = x, y, theta
+                p = self._at(k + 1, ids, p, observer)
+                assert self.steer is not None
+                self.steer[k + 1, ids] = phi
+                running = self.check_ends(k + 1, ids, p, x, y, theta) == RUNNING
             self.compute[k, ids] = elapsed * 1e6 / ids.shape[0]
             if self.record_internals:
                 self._record_internals(k, ids, cmd.internals)
-            v_prev, omega_prev = v, omega
             k += 1
-            self.pose[:, k, ids] = x, y, theta
-            p = self._at(k, ids, p, observer)
-            if robot is None:
-                running = self._check_ends(k, ids, p, x, y) == RUNNING
-            else:
-                assert self.steer is not None
-                self.steer[k, ids] = phi
-                running = self._check_ends(k, ids, p, x, y, theta) == RUNNING
 
-    def _checked(
+    def checked(
         self, v: object, omega: object, k: int, ids: IntArray, p: BatchPerception
     ) -> tuple[FloatArray, FloatArray]:
-        rows = ids.shape[0]
-        try:
-            va = np.asarray(v, dtype=np.float64)
-            wa = np.asarray(omega, dtype=np.float64)
-        except (TypeError, ValueError):
-            va = wa = np.zeros(0)
-        if va.shape != (rows,) or wa.shape != (rows,):
-            raise SimulationError(
-                f"simulate_batch: controller {self.name!r} at step {k}: expected v and "
-                f"omega of shape ({rows},), got {np.shape(va)} and {np.shape(wa)}"
-            )
+        """The controller's commands as arrays, refused when not finite, saturated."""
+        va, wa = self.commands(v, omega, k, ids)
         bad = ~(np.isfinite(va) & np.isfinite(wa))
         if bad.any():
             j = int(np.argmax(bad))
@@ -506,6 +593,23 @@ class _Run:
             )
         va = np.minimum(np.maximum(va, -p.v_max), p.v_max)
         wa = np.minimum(np.maximum(wa, -p.omega_max), p.omega_max)
+        return va, wa
+
+    def commands(
+        self, v: object, omega: object, k: int, ids: IntArray
+    ) -> tuple[FloatArray, FloatArray]:
+        """``v`` and ``omega`` as float arrays of shape ``(rows,)`` (else SimulationError)."""
+        rows = ids.shape[0]
+        try:
+            va = np.asarray(v, dtype=np.float64)
+            wa = np.asarray(omega, dtype=np.float64)
+        except (TypeError, ValueError):
+            va = wa = np.zeros(0)
+        if va.shape != (rows,) or wa.shape != (rows,):
+            raise SimulationError(
+                f"simulate_batch: controller {self.name!r} at step {k}: expected v and "
+                f"omega of shape ({rows},), got {np.shape(va)} and {np.shape(wa)}"
+            )
         return va, wa
 
     def _record_internals(self, k: int, ids: IntArray, internals: object) -> None:
