@@ -554,9 +554,9 @@ class _Run:
                 # at k + 1.
                 v_last = None
                 if self.plan is not None and self.plan.reactive:  # the command it sets off at
-                    v_last = np.asarray(cmd.v, dtype=np.float64)
-                    if v_last.shape == ids.shape:  # else the step below says what is wrong
-                        v_last = np.minimum(np.maximum(v_last, -p.v_max), p.v_max)
+                    v_cmd = np.asarray(cmd.v, dtype=np.float64)
+                    if v_cmd.shape == ids.shape:  # else the step below says what is wrong
+                        v_last = np.minimum(np.maximum(v_cmd, -p.v_max), p.v_max)
                 p = self._at(k + 1, ids, p, observer, v_last)
                 advance = kernels.lookup("sim.advance", advance_unicycles)
                 x, y, theta, v_prev, omega_prev, running = advance(
