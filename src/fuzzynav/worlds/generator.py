@@ -273,16 +273,11 @@ def generate_world(spec: WorldSpec, seed: int, index: int) -> GeneratedWorld:
     )
 
 
-def _scenario(  # noqa: PLR0917  # private: one call site, every piece of a world
-    spec: WorldSpec,
-    seed: int,
-    index: int,
-    start: Pose,
-    goal: tuple[float, float],
-    circles: list[tuple[float, float, float]],
-    difficulty: Difficulty,
-) -> Scenario:
-    meta: dict[str, float | str] = {
+def world_meta(
+    spec: WorldSpec, seed: int, index: int, difficulty: Difficulty
+) -> dict[str, float | str]:
+    """A generated world's ``[meta]``: its identity, its field and its difficulty."""
+    return {
         "generator": GENERATOR,
         "seed": seed,
         "world": index,
@@ -296,6 +291,18 @@ def _scenario(  # noqa: PLR0917  # private: one call site, every piece of a worl
         "straight_line": difficulty.straight_line,
         "path_ratio": difficulty.path_ratio,
     }
+
+
+def _scenario(  # noqa: PLR0917  # private: one call site, every piece of a world
+    spec: WorldSpec,
+    seed: int,
+    index: int,
+    start: Pose,
+    goal: tuple[float, float],
+    circles: list[tuple[float, float, float]],
+    difficulty: Difficulty,
+) -> Scenario:
+    meta = world_meta(spec, seed, index, difficulty)
     return Scenario(
         name=f"world_{index:04d}",
         start=start,

@@ -48,11 +48,11 @@ from fuzzynav.scenarios.model import Goal, GridMap, Polygon, Scenario, Wall
 from fuzzynav.world import World
 from fuzzynav.worlds.difficulty import Difficulty
 from fuzzynav.worlds.generator import (
-    GENERATOR,
     GeneratedWorld,
     WorldGenerationError,
     WorldSpec,
     check_seed_index,
+    world_meta,
 )
 from fuzzynav.worlds.measures import Measures, chord_gap, measure_world
 from fuzzynav.worlds.shortest_path import Box, ShortestPath
@@ -301,20 +301,7 @@ def family_meta(  # noqa: PLR0917  # the world's identity and its numbers
     measures: Measures,
 ) -> dict[str, float | str]:
     """A family world's ``[meta]``: the circle worlds' keys, ``family`` and BARN's five."""
-    meta: dict[str, float | str] = {
-        "generator": GENERATOR,
-        "family": family,
-        "seed": seed,
-        "world": index,
-        "width": spec.width,
-        "height": spec.height,
-        "x_min": spec.box.x_min,
-        "y_min": spec.box.y_min,
-        "density": difficulty.density,
-        "narrowest_gap": difficulty.narrowest_gap,
-        "shortest_path": difficulty.shortest_path,
-        "straight_line": difficulty.straight_line,
-        "path_ratio": difficulty.path_ratio,
-    }
+    base = world_meta(spec, seed, index, difficulty)
+    meta: dict[str, float | str] = {"generator": base.pop("generator"), "family": family, **base}
     meta.update(measures.as_dict())
     return meta

@@ -163,6 +163,13 @@ def _check(start: ArrayLike, goal: ArrayLike, centres: FloatArray, radii: FloatA
 
 
 def _tangents(c: FloatArray, r: FloatArray) -> tuple[FloatArray, ...]:
+    """:func:`_tangents_of`; coincident centres (two discs on one wall end) give NaN, no
+    tangent and no warning."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return _tangents_of(c, r)
+
+
+def _tangents_of(c: FloatArray, r: FloatArray) -> tuple[FloatArray, ...]:
     """All candidate tangent segments between discs ``(c, r)`` (points have ``r = 0``).
 
     Returns:
