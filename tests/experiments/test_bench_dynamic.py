@@ -40,7 +40,7 @@ def test_moving_obstacles_are_seeded_and_leave_the_world_alone(motion: str) -> N
     assert len(extra) + agents == 4
     assert all(c.moving for c in extra)
     if motion != "mixed":
-        assert agents == (4 if motion == "crowd" else 0)
+        assert agents == (4 if motion in ("crowd", "social") else 0)  # the two crowd models
         assert all(bool(c.waypoints) == (motion == "waypoints") for c in extra)
     # At t = 0 every moving obstacle is clear of the robot's start and goal.
     frozen = frozen_scenarios([moved.scenario], plan_of([moved.scenario]))[0]

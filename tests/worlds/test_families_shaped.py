@@ -51,12 +51,14 @@ def _check_valid(world) -> None:  # type: ignore[no-untyped-def]
     # Start and goal clear of every obstacle inflated by the robot radius.
     assert w.point_clearance(s.start.x, s.start.y, rr) >= 0.0
     assert w.point_clearance(s.goal.x, s.goal.y, rr) >= 0.0
-    # A path for the inflated robot: every vertex is a free cell centre, it ends on the goal.
+    # A path for the inflated robot that ends on the goal. Among walls and polygons it is
+    # the exact tangent path, whose vertices lie on the inflated obstacles' boundary (so
+    # their clearance is 0 to rounding, 1e-16 here); on maps a path of free cell centres.
     assert world.path.exists
     assert math.isfinite(world.path.length)
     pts = world.path.polyline()
-    assert (w.clearance(pts[:, 0], pts[:, 1], rr) >= 0.0).all()
-    assert math.hypot(pts[-1, 0] - s.goal.x, pts[-1, 1] - s.goal.y) <= s.goal.tolerance
+    assert (w.clearance(pts[:, 0], pts[:, 1], rr) >= -1e-9).all()
+    assert math.hypot(pts[-1, 0] - s.goal.x, pts[-1, 1] - s.goal.y) <= s.goal.tolerance + 1e-9
     # The field's edges (or a corridor inside them) enclose the robot.
     box = SPEC.box
     assert (pts[:, 0] > box.x_min).all()
