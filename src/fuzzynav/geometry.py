@@ -34,13 +34,21 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
 from fuzzynav.scenarios.model import GridMap, Polygon, Scenario, Wall
 
-__all__ = ["SEEN_RANGE", "Shapes", "has_shapes", "perceive_groups", "segment_distance"]
+__all__ = [
+    "SEEN_RANGE",
+    "Shapes",
+    "has_shapes",
+    "perceive_groups",
+    "segment_distance",
+    "subtended",
+]
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.intp]
@@ -535,10 +543,42 @@ def perceive_groups(  # noqa: PLR0917  # the pose, the groups, the two lengths
         return empty, empty, empty
     px, py = np.array(x), np.array(y)
     d, qx, qy = segment_distance(px, py, a, b)
+    bearing, distance, width = subtended(
+        (x, y), (x, y, theta), (d, qx, qy), a, b, (starts, group_id), half, inflation, seen_range
+    )
+    for arr in (bearing, distance, width):
+        arr.setflags(write=False)
+    return bearing, distance, width
+
+
+def subtended(  # noqa: PLR0917  # the points, the segments, their groups, the inflation
+    seg_xy: tuple[Any, Any],
+    group_pose: tuple[Any, Any, Any],
+    nearest_points: tuple[FloatArray, FloatArray, FloatArray],
+    a: FloatArray,
+    b: FloatArray,
+    groups: tuple[IntArray, IntArray],
+    half: FloatArray,
+    inflation: Any,
+    seen_range: float,
+) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """:func:`perceive_groups`' interval arithmetic, for one robot or for one per row.
+
+    ``seg_xy`` is the robot's position seen from each segment and ``group_pose`` its pose
+    seen from each group: scalars for one robot (:func:`perceive_groups`), arrays of shape
+    ``(segments,)`` and ``(groups,)`` for a batch (:class:`fuzzynav.geometry_batch.
+    ShapesBatch`); ``nearest_points`` is ``segment_distance``'s ``(d, qx, qy)`` per segment,
+    ``groups`` the groups' ``(starts, group_id)``; ``inflation`` a scalar or per group. Every
+    operation is elementwise, so both give the same bits.
+    """
+    x, y = seg_xy
+    gx, gy, theta = group_pose
+    d, qx, qy = nearest_points
+    starts, group_id = groups
     order = np.lexsort((d, group_id))
     nearest = order[starts]
     d_g = d[nearest]
-    ref = np.arctan2(qy[nearest] - y, qx[nearest] - x)
+    ref = np.arctan2(qy[nearest] - gy, qx[nearest] - gx)
     # Clip each segment to the disc of radius R about p: |w + s e|^2 <= R^2, s in [0, 1].
     radius = seen_range + half[group_id]
     wx, wy = a[:, 0] - x, a[:, 1] - y
@@ -564,6 +604,4 @@ def perceive_groups(  # noqa: PLR0917  # the pose, the groups, the two lengths
     width = np.minimum(hi_g - lo_g + 2.0 * delta, _HALF_PI)
     bearing = _wrap(ref + 0.5 * (lo_g + hi_g) - theta)
     distance = np.maximum(d_g - half, 0.0)
-    for arr in (bearing, distance, width):
-        arr.setflags(write=False)
     return bearing, distance, width

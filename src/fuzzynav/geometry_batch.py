@@ -30,7 +30,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from fuzzynav.geometry import SEEN_RANGE, Shapes
+from fuzzynav.geometry import SEEN_RANGE, Shapes, subtended
 
 __all__ = ["ShapesBatch"]
 
@@ -396,34 +396,14 @@ class ShapesBatch:
         a, b, half = self.group_a, self.group_b, self.group_half
         sx, sy = x[self.segment_row], y[self.segment_row]
         grow = self.group_row
-        gx, gy = x[grow], y[grow]
-        d, qx, qy = _seg_distance(sx, sy, a, b)
-        order = np.lexsort((d, gid))
-        nearest = order[starts]
-        d_g = d[nearest]
-        ref = np.arctan2(qy[nearest] - gy, qx[nearest] - gx)
-        radius = seen_range + half[gid]
-        wx, wy = a[:, 0] - sx, a[:, 1] - sy
-        ex, ey = b[:, 0] - a[:, 0], b[:, 1] - a[:, 1]
-        qa = ex * ex + ey * ey
-        qb = wx * ex + wy * ey
-        qc = wx * wx + wy * wy - radius * radius
-        disc = qb * qb - qa * qc
-        root = np.sqrt(np.maximum(disc, 0.0))
-        safe = np.where(qa > 0.0, qa, 1.0)
-        s0 = np.clip((-qb - root) / safe, 0.0, 1.0)
-        s1 = np.clip((-qb + root) / safe, 0.0, 1.0)
-        seen = np.where(qa > 0.0, (disc >= 0.0) & (s0 < s1), qc <= 0.0)
-        ang0 = np.arctan2(wy + s0 * ey, wx + s0 * ex)
-        ang1 = np.arctan2(wy + s1 * ey, wx + s1 * ex)
-        start = _wrap(ang0 - ref[gid])
-        end = start + _wrap(ang1 - ang0)
-        lo = np.where(seen, np.minimum(start, end), np.inf)
-        hi = np.where(seen, np.maximum(start, end), -np.inf)
-        lo_g = np.minimum(np.minimum.reduceat(lo, starts), 0.0)
-        hi_g = np.maximum(np.maximum.reduceat(hi, starts), 0.0)
-        delta = np.arctan2(half + inflation[grow], d_g)
-        width = np.minimum(hi_g - lo_g + 2.0 * delta, _HALF_PI)
-        bearing = _wrap(ref + 0.5 * (lo_g + hi_g) - theta[grow])
-        distance = np.maximum(d_g - half, 0.0)
-        return bearing, distance, width
+        return subtended(
+            (sx, sy),
+            (x[grow], y[grow], theta[grow]),
+            _seg_distance(sx, sy, a, b),
+            a,
+            b,
+            (starts, gid),
+            half,
+            inflation[grow],
+            seen_range,
+        )
